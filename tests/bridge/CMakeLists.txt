@@ -1,5 +1,5 @@
 # Tests of bridge/: one folder per bridge part.
-foreach(part crtp natnet link)
+foreach(part crtp natnet link connection virtual node)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -14,7 +14,7 @@
 
 namespace sblimp::link {
 
-UdpTransport::UdpTransport(const UdpUri& uri) {
+UdpTransport::UdpTransport(const UdpUri& uri) : uri_(ToString(LinkUri{uri})) {
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
@@ -51,6 +51,7 @@ UdpTransport::~UdpTransport() {
 
 UdpTransport::UdpTransport(UdpTransport&& o) noexcept
     : fd_(std::exchange(o.fd_, -1)),
+      uri_(std::move(o.uri_)),
       error_(std::move(o.error_)),
       sent_(o.sent_),
       received_(o.received_),
@@ -62,6 +63,7 @@ UdpTransport& UdpTransport::operator=(UdpTransport&& o) noexcept {
   if (this != &o) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = std::exchange(o.fd_, -1);
+    uri_ = std::move(o.uri_);
     error_ = std::move(o.error_);
     sent_ = o.sent_;
     received_ = o.received_;
@@ -122,6 +124,14 @@ UdpTransport::Outcome UdpTransport::Receive(crtp::Packet* packet, int timeout_ms
     ++received_;
     return Outcome::kOk;
   }
+}
+
+LinkCounters UdpTransport::counters() const {
+  LinkCounters c;
+  c.packets_sent = c.attempts = c.acked = sent_;
+  c.packets_received = received_;
+  c.rejected = rejected_;
+  return c;
 }
 
 }  // namespace sblimp::link

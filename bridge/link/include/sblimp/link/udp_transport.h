@@ -13,18 +13,19 @@
 #include <string>
 
 #include "sblimp/crtp/packet.h"
+#include "sblimp/link/crtp_link.h"
 #include "sblimp/link/uri.h"
 
 namespace sblimp::link {
 
-class UdpTransport {
+class UdpTransport final : public CrtpLink {
  public:
-  enum class Outcome : std::uint8_t { kOk, kTimeout, kError };
+  using Outcome = LinkOutcome;
 
   /// Opens a socket bound to an ephemeral loopback-or-any port and sends to
   /// uri's host:port. On failure ok() is false and error() says why.
   explicit UdpTransport(const UdpUri& uri);
-  ~UdpTransport();
+  ~UdpTransport() override;
   UdpTransport(UdpTransport&& other) noexcept;
   UdpTransport& operator=(UdpTransport&& other) noexcept;
   UdpTransport(const UdpTransport&) = delete;
@@ -33,9 +34,13 @@ class UdpTransport {
   bool ok() const { return fd_ >= 0; }
   const std::string& error() const { return error_; }
 
-  Outcome Send(const crtp::Packet& packet);
+  Outcome Send(const crtp::Packet& packet) override;
   /// Waits up to timeout_ms (0: poll) for one well-formed packet from the peer.
-  Outcome Receive(crtp::Packet* packet, int timeout_ms);
+  Outcome Receive(crtp::Packet* packet, int timeout_ms) override;
+  /// UDP cannot see a peer go away; the connection layer watches for silence.
+  bool lost() const override { return false; }
+  LinkCounters counters() const override;
+  std::string uri() const override { return uri_; }
 
   std::uint64_t sent() const { return sent_; }
   std::uint64_t received() const { return received_; }
@@ -44,6 +49,7 @@ class UdpTransport {
 
  private:
   int fd_ = -1;
+  std::string uri_;
   std::string error_;
   std::uint64_t sent_ = 0, received_ = 0, rejected_ = 0;
   std::uint32_t peer_addr_ = 0;  // network order
