@@ -4,11 +4,23 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <variant>
+
+#include "sblimp/link/uri.h"
 
 namespace sblimp::config {
 namespace {
 
 using core::VehicleParams;
+
+// A whole number in [min, max]; `fallback` when the key is absent.
+int IntegerOf(StrictMap& m, const std::string& key, int min, int max, int fallback) {
+  if (!m.Has(key)) return fallback;
+  const YAML::Node node = m.node()[key];
+  const double value = m.Number(key, min, max);
+  if (std::floor(value) != value) m.Fail(node, m.Key(key), "must be a whole number");
+  return static_cast<int>(value);
+}
 
 // The three parameter layers of one level (all, a type, a vehicle).
 struct Layer {
@@ -215,6 +227,25 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
       v.hardware_uri = hw.Text("uri");
       if (v.hardware_uri.rfind("radio://", 0) != 0 && v.hardware_uri.rfind("udp://", 0) != 0)
         hw.Fail(hw.node()["uri"], hw.Key("uri"), "must be a radio:// or udp:// URI");
+      const link::UriResult uri = link::ParseUri(v.hardware_uri);
+      if (!uri.ok) hw.Fail(hw.node()["uri"], hw.Key("uri"), uri.error);
+      HardwareLink& h = v.hardware;
+      if (hw.Has("virtual")) {
+        const YAML::Node node = hw.Take("virtual");
+        if (!YAML::convert<bool>::decode(node, h.virtual_crazyflie))
+          hw.Fail(node, hw.Key("virtual"), "must be true or false");
+        if (h.virtual_crazyflie && !std::holds_alternative<link::UdpUri>(uri.uri))
+          hw.Fail(node, hw.Key("virtual"), "a virtual Crazyflie needs a udp:// uri");
+      }
+      h.setpoint = hw.Choice("setpoint", {"velocity_world", "full_state"}, "velocity_world") ==
+                           "full_state"
+                       ? HardwareLink::Setpoint::kFullState
+                       : HardwareLink::Setpoint::kVelocityWorld;
+      h.mocap = hw.Choice("mocap", {"extpose", "packed"}, "extpose") == "packed"
+                    ? HardwareLink::MocapRoute::kPacked
+                    : HardwareLink::MocapRoute::kExtPose;
+      h.controller = IntegerOf(hw, "controller", -1, 255, -1);
+      h.rigid_body = IntegerOf(hw, "rigid_body", 1, 65535, v.id == 0 ? 1 : v.id);
       hw.Finish();
     }
     for (const auto* params : {&v.true_params, &v.believed_params}) {

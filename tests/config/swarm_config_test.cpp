@@ -108,6 +108,16 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
        "vehicles[0].mission.waypoints"},
       {"bad hardware uri", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: usb://0}}\n",
        "vehicles[0].hardware.uri: must be a radio:// or udp:// URI"},
+      {"bad radio channel", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: radio://0/126/2M}}\n",
+       "vehicles[0].hardware.uri: "},
+      {"virtual radio", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: radio://0/80/2M, virtual: true}}\n",
+       "vehicles[0].hardware.virtual: a virtual Crazyflie needs a udp:// uri"},
+      {"bad setpoint kind", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, setpoint: rpyt}}\n",
+       "vehicles[0].hardware.setpoint: must be velocity_world or full_state"},
+      {"fractional controller", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, controller: 1.5}}\n",
+       "vehicles[0].hardware.controller: must be a whole number"},
+      {"unknown hardware key", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, rate_hz: 5}}\n",
+       "vehicles[0].hardware.rate_hz"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);
@@ -118,6 +128,28 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
       EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(SwarmConfig, HardwareLinkDefaultsAndOverrides) {
+  const std::string text =
+      "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\nvehicles:\n"
+      "  - {id: 3, start: {p_W_m: [0, 0, 1]}, hardware: {uri: radio://0/80/2M/E7E7E7E703}}\n"
+      "  - id: 4\n    start: {p_W_m: [0, 0, 1]}\n"
+      "    hardware: {uri: udp://127.0.0.1:19851, virtual: true, setpoint: full_state,\n"
+      "               controller: 7, mocap: packed, rigid_body: 12}\n";
+  const SwarmConfig c = ParseSwarmConfig(text, "s.yaml", "/d");
+  const HardwareLink& radio = c.vehicles[0].hardware;
+  EXPECT_FALSE(radio.virtual_crazyflie);
+  EXPECT_EQ(radio.setpoint, HardwareLink::Setpoint::kVelocityWorld);
+  EXPECT_EQ(radio.controller, -1);
+  EXPECT_EQ(radio.mocap, HardwareLink::MocapRoute::kExtPose);
+  EXPECT_EQ(radio.rigid_body, 3);
+  const HardwareLink& sil = c.vehicles[1].hardware;
+  EXPECT_TRUE(sil.virtual_crazyflie);
+  EXPECT_EQ(sil.setpoint, HardwareLink::Setpoint::kFullState);
+  EXPECT_EQ(sil.controller, 7);
+  EXPECT_EQ(sil.mocap, HardwareLink::MocapRoute::kPacked);
+  EXPECT_EQ(sil.rigid_body, 12);
 }
 
 }  // namespace

@@ -18,7 +18,14 @@
 ///       type: heavy                # optional, a key of `types`
 ///       start: {p_W_m: [0, 0, 1], yaw_deg: 0}        # required
 ///       mission: {circle: {center_W_m: [0, 0, 1], radius_m: 1, speed_mps: 0.1}}
-///       hardware: {uri: radio://0/80/2M/E7E7E7E701}  # absent: simulated
+///       hardware:                  # absent: simulated, flown by RotorCommand
+///         uri: radio://0/80/2M/E7E7E7E701   # or udp://127.0.0.1:19850 (SIL)
+///         virtual: false           # udp only: sblimp-sim hosts a virtual
+///                                  # Crazyflie there, flying this blimp
+///         setpoint: velocity_world # velocity_world | full_state (bridge)
+///         controller: -1           # stabilizer.controller set at connect, -1 keep
+///         mocap: extpose           # extpose | packed (broadcast, many vehicles)
+///         rigid_body: 1            # NatNet rigid body id (sblimp-mocap), default id
 ///       lift_loss: {at_s: 30, mass_g: 2}  # sim only: the balloon loses 2 g of lift at 30 s
 ///       params / true / believed / restart: as in `all`
 /// Parameter names are VehicleParamTable's (`sblimp-sweep --list` style,
@@ -44,6 +51,23 @@
 
 namespace sblimp::config {
 
+/// How the bridge reaches a real (or software-in-the-loop) Crazyflie.
+struct HardwareLink {
+  enum class Setpoint : std::uint8_t { kVelocityWorld, kFullState };
+  enum class MocapRoute : std::uint8_t { kExtPose, kPacked };
+  /// udp:// only: sblimp-sim hosts a virtual Crazyflie at this address and
+  /// flies this blimp in its world with it (software in the loop).
+  bool virtual_crazyflie = false;
+  Setpoint setpoint = Setpoint::kVelocityWorld;
+  /// stabilizer.controller written at connect (0 auto .. 5 Lee, or an
+  /// SBlimp firmware's own number up to 255); -1 leaves it as it is.
+  int controller = -1;
+  MocapRoute mocap = MocapRoute::kExtPose;
+  /// NatNet rigid body id sblimp-mocap maps to this vehicle, 1..65535
+  /// (default: the vehicle id, or 1 for vehicle 0).
+  int rigid_body = 0;
+};
+
 struct VehicleEntry {
   std::uint16_t id = 0;
   std::string type;                  ///< "" when none
@@ -54,6 +78,7 @@ struct VehicleEntry {
   std::optional<core::TrajectorySpec> mission;  ///< none when `land`
   bool land = false;
   std::string hardware_uri;          ///< "" for a simulated vehicle
+  HardwareLink hardware;             ///< meaningful when hardware_uri is set
   bool restart_on_failure = false;
   /// A helium leak in sim: at lift_loss_at_s the world's true buoyancy
   /// drops by lift_loss_g grams of lift (g * 1e-3 * g0 newtons; negative
