@@ -1,0 +1,162 @@
+#include "sblimp/virtual_cf/server.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace sblimp::virtual_cf {
+
+VirtualCrazyflieServer::VirtualCrazyflieServer(const link::UdpUri& bind,
+                                               const VirtualCrazyflieParams& params)
+    : vehicle_(params), host_(bind.host) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  const std::string port = std::to_string(bind.port);
+  if (const int rc = ::getaddrinfo(bind.host.c_str(), port.c_str(), &hints, &found); rc != 0) {
+    error_ = "udp://" + bind.host + ":" + port + ": " + ::gai_strerror(rc);
+    return;
+  }
+  sockaddr_in local = *reinterpret_cast<const sockaddr_in*>(found->ai_addr);
+  ::freeaddrinfo(found);
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    error_ = std::string("socket: ") + std::strerror(errno);
+    return;
+  }
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+    error_ = "bind udp://" + bind.host + ":" + port + ": " + std::strerror(errno);
+    ::close(fd);
+    return;
+  }
+  socklen_t len = sizeof local;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&local), &len) != 0) {
+    error_ = std::string("getsockname: ") + std::strerror(errno);
+    ::close(fd);
+    return;
+  }
+  if (::pipe2(wake_, O_CLOEXEC | O_NONBLOCK) != 0) {
+    error_ = std::string("pipe2: ") + std::strerror(errno);
+    wake_[0] = wake_[1] = -1;
+    ::close(fd);
+    return;
+  }
+  fd_ = fd;
+  port_ = ntohs(local.sin_port);
+  thread_ = std::thread([this] { ReceiveLoop(); });
+}
+
+VirtualCrazyflieServer::~VirtualCrazyflieServer() {
+  stop_.store(true);
+  if (wake_[1] >= 0) {
+    const char b = 1;
+    (void)!::write(wake_[1], &b, 1);
+  }
+  if (thread_.joinable()) thread_.join();
+  if (fd_ >= 0) ::close(fd_);
+  for (int& w : wake_)
+    if (w >= 0) ::close(w);
+}
+
+std::string VirtualCrazyflieServer::uri() const {
+  return "udp://" + host_ + ":" + std::to_string(port_);
+}
+
+void VirtualCrazyflieServer::SendAll(const Replies& replies) {
+  for (const auto& p : replies) {
+    if (fd_ < 0 || !has_peer_) {
+      ++counters_.send_failures;
+      continue;
+    }
+    std::uint8_t bytes[1 + crtp::kMaxPayload];
+    const std::size_t n = p.ToBytes(bytes, sizeof bytes);
+    sockaddr_in peer{};
+    peer.sin_family = AF_INET;
+    peer.sin_addr.s_addr = peer_addr_;
+    peer.sin_port = peer_port_;
+    const ssize_t sent =
+        ::sendto(fd_, bytes, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer), sizeof peer);
+    if (sent == static_cast<ssize_t>(n)) {
+      ++counters_.datagrams_sent;
+    } else {
+      ++counters_.send_failures;
+    }
+  }
+}
+
+void VirtualCrazyflieServer::ReceiveLoop() {
+  while (!stop_.load()) {
+    pollfd fds[2] = {{fd_, POLLIN, 0}, {wake_[0], POLLIN, 0}};
+    const int ready = ::poll(fds, 2, -1);
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      return;
+    }
+    if (fds[1].revents != 0 || stop_.load()) return;
+    if ((fds[0].revents & POLLIN) == 0) continue;
+    // One byte more than a CRTP packet holds, to see an oversized datagram.
+    std::uint8_t bytes[2 + crtp::kMaxPayload];
+    sockaddr_in from{};
+    socklen_t from_len = sizeof from;
+    const ssize_t n = ::recvfrom(fd_, bytes, sizeof bytes, MSG_TRUNC | MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+    if (n < 0) continue;  // EINTR, EAGAIN, or an ICMP error from a previous send
+    const auto size = static_cast<std::size_t>(n);
+    const auto packet = crtp::Packet::FromBytes(bytes, size > sizeof bytes ? sizeof bytes : size);
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!packet) {
+      ++counters_.bad_datagrams;
+      continue;
+    }
+    ++counters_.datagrams_received;
+    has_peer_ = true;
+    peer_addr_ = from.sin_addr.s_addr;
+    peer_port_ = from.sin_port;
+    Replies replies;
+    vehicle_.HandlePacket(packet.value(), now_ns_, &replies);
+    SendAll(replies);
+  }
+}
+
+void VirtualCrazyflieServer::OnImu(const Eigen::Vector3d& gyro_B_radps,
+                                   const Eigen::Vector3d& accel_B_mps2, std::int64_t t_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (t_ns > now_ns_) now_ns_ = t_ns;
+  vehicle_.OnImu(gyro_B_radps, accel_B_mps2, t_ns);
+}
+
+Actuation VirtualCrazyflieServer::Step(std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (now_ns > now_ns_) now_ns_ = now_ns;
+  const Actuation a = vehicle_.Step(now_ns);
+  Replies due;
+  vehicle_.CollectDue(now_ns, &due);
+  SendAll(due);
+  return a;
+}
+
+VirtualCrazyflieCounters VirtualCrazyflieServer::counters() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return vehicle_.counters();
+}
+
+ServerCounters VirtualCrazyflieServer::server_counters() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return counters_;
+}
+
+void VirtualCrazyflieServer::With(const std::function<void(const VirtualCrazyflie&)>& fn) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  fn(vehicle_);
+}
+
+}  // namespace sblimp::virtual_cf
