@@ -167,6 +167,7 @@ struct ConnectionCounters {
   std::uint64_t pings = 0;              ///< version requests sent because the downlink was quiet
   std::uint64_t log_packets = 0;        ///< LogData records decoded into samples
   std::uint64_t decode_errors = 0;      ///< downlink packets the codec (or a block layout) refused
+  std::uint64_t ignored_packets = 0;    ///< well-formed downlink packets nobody waited for
   std::uint64_t send_errors = 0;        ///< Send() returned kError
   std::uint64_t request_resends = 0;    ///< connect-sequence requests re-sent after a timeout
   std::uint64_t connects = 0;           ///< times kConnected was reached
@@ -200,6 +201,7 @@ struct Status {
   ConnectionCounters counters;
   LinkQuality link;
   std::int64_t last_downlink_ns = 0;  ///< now_ns when the last downlink packet came
+  std::string last_decode_error;      ///< the codec's reason for the last decode error
 };
 
 class Connection {
