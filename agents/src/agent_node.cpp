@@ -337,18 +337,24 @@ struct AgentNode::Impl {
     }
     const core::SupervisorState before = last.supervisor.state;
     if (!fc.Tick(t_ns, &last)) ++rejections.stale_input;  // time went backwards
-    sblimp_RotorCommand c{};
-    ToRotorCommand(id, k, t_ns, last, &c);
-    command.write(c);
+    if (options.rotor_commands) {
+      sblimp_RotorCommand c{};
+      ToRotorCommand(id, k, t_ns, last, &c);
+      command.write(c);
+    }
     ++summary.ticks;
     summary.last_tick = k;
-    if (summary.ticks % static_cast<std::uint64_t>(options.telemetry_every_ticks) == 0) {
+    const bool telemetry_due =
+        summary.ticks % static_cast<std::uint64_t>(options.telemetry_every_ticks) == 0;
+    if (telemetry_due || !options.rotor_commands) {
       sblimp_VelocitySetpoint v{};
       ToVelocitySetpoint(id, t_ns, last, &v);
       velocity.write(v);
       sblimp_FullStateSetpoint f{};
       ToFullStateSetpoint(id, t_ns, last, &f);
       full_state.write(f);
+    }
+    if (telemetry_due) {
       sblimp_StateEstimate e{};
       ToStateEstimate(id, k, t_ns, last, &e);
       estimate.write(e);
@@ -458,14 +464,11 @@ AgentOptions AgentOptionsFromFiles(const std::string& swarm_path, std::uint16_t 
   o.flight.geofence.max_W_m = swarm.geofence_max_W_m;
   const double smallest_side = (swarm.geofence_max_W_m - swarm.geofence_min_W_m).minCoeff();
   o.flight.geofence.margin_m = std::min(o.flight.geofence.margin_m, 0.25 * smallest_side);
-  if (entry->hardware_uri.empty()) {
+  o.rotor_commands = entry->hardware_uri.empty();
+  if (entry->hardware_uri.empty() || entry->hardware.virtual_crazyflie) {
     // A simulated vehicle: the estimator believes the world's sensor models.
-    const physics::WorldConfig world = physics::LoadWorldConfig(swarm.world_path);
-    o.flight.estimator.mocap_position_noise_m = std::max(world.mocap.position_noise_m, 1e-5);
-    o.flight.estimator.mocap_attitude_noise_deg = std::max(world.mocap.attitude_noise_deg, 1e-3);
-    o.flight.estimator.gyro_noise_radps = std::max(world.imu.gyro_noise_radps, 1e-5);
-    o.flight.estimator.accel_noise_mps2 = std::max(world.imu.accel_noise_mps2, 1e-4);
-    o.flight.estimator.gyro_bias_walk_radps_per_sqrts = world.imu.gyro_bias_walk_radps_per_sqrts;
+    o.flight.estimator = physics::EstimatorNoiseFor(physics::LoadWorldConfig(swarm.world_path),
+                                                   o.flight.estimator);
   }
   o.mission = entry->mission;
   o.land_at_start = entry->land;

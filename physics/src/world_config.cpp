@@ -1,5 +1,6 @@
 #include "sblimp/physics/world_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -219,6 +220,15 @@ core::Status Populate(const WorldConfig& c, World* world) {
   for (const auto& w : c.windows)
     if (const auto s = world->AddWindowFrame(w); !s) return s;
   return world->SetWind(c.wind_W_mps);
+}
+
+core::EstimatorParams EstimatorNoiseFor(const WorldConfig& config, core::EstimatorParams base) {
+  base.mocap_position_noise_m = std::max(config.mocap.position_noise_m, 1e-5);
+  base.mocap_attitude_noise_deg = std::max(config.mocap.attitude_noise_deg, 1e-3);
+  base.gyro_noise_radps = std::max(config.imu.gyro_noise_radps, 1e-5);
+  base.accel_noise_mps2 = std::max(config.imu.accel_noise_mps2, 1e-4);
+  base.gyro_bias_walk_radps_per_sqrts = config.imu.gyro_bias_walk_radps_per_sqrts;
+  return base;
 }
 
 }  // namespace sblimp::physics

@@ -63,6 +63,11 @@ struct AgentOptions {
   /// [ticks] StateEstimate and setpoints every this many ticks, >= 1
   /// (RotorCommand is every tick).
   int telemetry_every_ticks = 1;
+  /// False for a vehicle with the SBlimp controller on board (a real or
+  /// virtual Crazyflie behind the bridge): no RotorCommand, and the
+  /// velocity and full-state setpoints go out every tick, because they are
+  /// what flies it.
+  bool rotor_commands = true;
   /// [s] exit when no tick arrived for this long after the first one
   /// (the world ended); 0: never.
   double idle_exit_s = 0;

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "sblimp/config/strict_yaml.h"
+#include "sblimp/core/estimator.h"
 #include "sblimp/physics/obstacles.h"
 #include "sblimp/physics/sensors.h"
 #include "sblimp/physics/watchdog.h"
@@ -77,5 +78,11 @@ WorldConfig LoadWorldConfig(const std::string& path);
 
 /// Adds every obstacle and the wind to `world`.
 core::Status Populate(const WorldConfig& config, World* world);
+
+/// `base` with the world's sensor noise as an estimator flying in it should
+/// believe it (mocap position/attitude, gyro, accel, gyro bias walk), each
+/// floored at a small positive value so a noiseless world still gives a
+/// valid filter. For agents and on-board firmware in the sim.
+core::EstimatorParams EstimatorNoiseFor(const WorldConfig& config, core::EstimatorParams base);
 
 }  // namespace sblimp::physics
