@@ -19,6 +19,7 @@
 #include "sblimp/physics/simulation.h"
 #include "sblimp/physics/world_config.h"
 #include "sim_node.h"
+#include "virtual_firmware.h"
 
 namespace {
 
@@ -80,6 +81,11 @@ int main(int argc, char** argv) {
                                                      {"freerun", sim::SimMode::kFreerun}};
   sim::SimNodeOptions options;
   options.mode = modes.at(mode_name);
+  if (sim::HasVirtualCrazyflies(swarm) && options.mode != sim::SimMode::kRealtime) {
+    std::cerr << "sblimp-sim: " << swarm_path
+              << ": virtual Crazyflies fly through the bridge in real time: use --mode realtime\n";
+    return 2;
+  }
   options.tick_timeout = std::chrono::milliseconds(tick_timeout_ms);
   options.ready_timeout = std::chrono::milliseconds(static_cast<long>(ready_timeout_s * 1000));
   options.realtime_factor = realtime_factor;
@@ -92,8 +98,10 @@ int main(int argc, char** argv) {
                                    seed_given ? seed : world.seed);
     dds::Participant participant(static_cast<dds_domainid_t>(domain));
     sim::SimNode node(participant, simulation, options);
-    spdlog::info("sblimp-sim: world {}, {} blimps, {} mode, domain {}, seed {}", world.name,
-                 simulation.num_vehicles(), sim::ToString(options.mode), domain, simulation.seed());
+    const auto firmware = sim::AttachVirtualCrazyflies(swarm, world, &node);
+    spdlog::info("sblimp-sim: world {}, {} blimps ({} virtual Crazyflies), {} mode, domain {}, "
+                 "seed {}", world.name, simulation.num_vehicles(), firmware.size(),
+                 sim::ToString(options.mode), domain, simulation.seed());
     const std::int64_t end_ns =
         duration_s < 0 ? -1 : static_cast<std::int64_t>(std::llround(duration_s * 1e9));
     const sim::SimRunSummary summary = node.Run(end_ns, g_stop);

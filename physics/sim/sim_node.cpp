@@ -90,6 +90,7 @@ struct VehicleLink {
   bool command_armed = false;
   Clock::time_point published_at;  // when this tick's first sample was written
   dds_instance_handle_t status_writer = 0;  // the agent process announcing it
+  std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
   VehicleRunSummary summary;
 };
 
@@ -156,6 +157,10 @@ struct SimNode::Impl {
         v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_MOCAP_POSE, s.header.seq};
       }
       for (const physics::ImuSample& m : out.imu) {
+        if (v.firmware) {  // the firmware reads its IMU; the bridge publishes its log
+          v.firmware->OnImu(m);
+          continue;
+        }
         sblimp_Imu s{};
         ToImu(v.id, m, &s);
         v.imu.write(s);
@@ -233,6 +238,7 @@ struct SimNode::Impl {
       const sblimp_VehicleStatus& s = status_buffer[i];
       VehicleLink* v = Find(s.vehicle_id);
       if (v == nullptr) continue;  // another world's vehicle, or hardware
+      if (v->firmware) continue;   // its agent flies it through the bridge: never waited for
       // A new writer is a new agent process (e.g. restarted): after tick 0
       // in lockstep it joined late, whatever its ready flag said before.
       const dds_instance_handle_t writer = status_buffer.info(i).publication_handle;
@@ -271,6 +277,10 @@ struct SimNode::Impl {
     VehicleLink* v = Find(c.vehicle_id);
     if (v == nullptr) {
       ++unknown_vehicle;
+      return;
+    }
+    if (v->firmware) {  // flown by its on-board firmware, not by RotorCommand
+      ++v->summary.rejected_commands;
       return;
     }
     const int i = sim.index_of(c.vehicle_id);
@@ -354,6 +364,14 @@ struct SimNode::Impl {
 
   void Apply() {
     for (VehicleLink& v : vehicles) {
+      if (v.firmware) {
+        Eigen::Vector4d thrust = Eigen::Vector4d::Zero();
+        bool armed = false;
+        v.firmware->Step(sim.time_ns(), &thrust, &armed);
+        if (sim.Command(v.id, thrust, armed)) ++v.summary.commands;
+        else ++v.summary.rejected_commands;
+        continue;
+      }
       if (!v.has_command) continue;
       v.has_command = false;
       if (sim.Command(v.id, v.command_N, v.command_armed)) ++v.summary.commands;
@@ -395,6 +413,14 @@ SimNode::SimNode(const dds::Participant& participant, physics::Simulation& sim,
     : impl_(std::make_unique<Impl>(participant, sim, options)) {}
 
 SimNode::~SimNode() = default;
+
+void SimNode::AttachFirmware(std::uint16_t vehicle_id, std::shared_ptr<OnboardFirmware> firmware) {
+  VehicleLink* v = impl_->Find(vehicle_id);
+  if (v == nullptr)
+    throw std::invalid_argument("vehicle " + std::to_string(vehicle_id) + ": not in the world");
+  v->firmware = std::move(firmware);
+  v->summary.onboard_firmware = v->firmware != nullptr;
+}
 
 SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
   Impl& m = *impl_;

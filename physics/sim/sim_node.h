@@ -80,6 +80,7 @@ struct VehicleRunSummary {
   bool ready_at_end = false;
   bool late_join = false;             ///< lockstep: ready after tick 0, or a new agent process (restart)
   std::string watchdog;               ///< the firmware watchdog's stage at the end
+  bool onboard_firmware = false;      ///< flown by a virtual Crazyflie in the sim process
 };
 
 struct SimRunSummary {
@@ -110,6 +111,22 @@ struct SimRunSummary {
   std::string Json() const;
 };
 
+/// A vehicle flown by firmware inside this process (a virtual Crazyflie
+/// served over UDP, which the bridge talks to), not by RotorCommand. Per
+/// tick the node hands it the vehicle's IMU samples instead of publishing
+/// them (the bridge publishes the firmware's own IMU log, as for a real
+/// Crazyflie) and applies its actuation; RotorCommands for the vehicle are
+/// rejected and its VehicleStatus does not make the world wait. Calls come
+/// from the node's thread only.
+class OnboardFirmware {
+ public:
+  virtual ~OnboardFirmware() = default;
+  /// One IMU sample of the tick just published, in order.
+  virtual void OnImu(const physics::ImuSample& sample) = 0;
+  /// Runs the firmware at sim time now_ns; its rotor thrusts (N) and armed flag.
+  virtual void Step(std::int64_t now_ns, Eigen::Vector4d* thrust_N, bool* armed) = 0;
+};
+
 class SimNode {
  public:
   /// Creates the node's readers and writers on `participant`. The
@@ -121,6 +138,10 @@ class SimNode {
   ~SimNode();
   SimNode(const SimNode&) = delete;
   SimNode& operator=(const SimNode&) = delete;
+
+  /// Flies vehicle `vehicle_id` with `firmware` (before Run). Throws
+  /// std::invalid_argument for a vehicle the simulation does not have.
+  void AttachFirmware(std::uint16_t vehicle_id, std::shared_ptr<OnboardFirmware> firmware);
 
   /// Runs until sim time reaches end_ns (< 0: no end) or `stop` becomes
   /// true (checked at least every 20 ms of wall time).

@@ -180,7 +180,9 @@ core::Status Simulation::AdvanceTick() {
 std::vector<SimBlimpSpec> SimulatedBlimps(const config::SwarmConfig& swarm) {
   std::vector<SimBlimpSpec> out;
   for (const config::VehicleEntry& e : swarm.vehicles) {
-    if (!e.hardware_uri.empty()) continue;
+    // Real vehicles fly in the room, not here; a virtual Crazyflie's blimp
+    // flies here, driven by that firmware (sblimp-sim hosts it).
+    if (!e.hardware_uri.empty() && !e.hardware.virtual_crazyflie) continue;
     SimBlimpSpec b;
     b.id = e.id;
     b.true_params = e.true_params;

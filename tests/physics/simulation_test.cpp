@@ -150,9 +150,17 @@ TEST(Simulation, SwarmFileGivesTheSimulatedVehicles) {
   config::VehicleEntry real_one;
   real_one.id = 5;
   real_one.hardware_uri = "radio://0/80/2M/E7E7E7E705";
-  swarm.vehicles = {sim_one, real_one};
+  config::VehicleEntry virtual_one;  // software in the loop: its blimp flies in the world
+  virtual_one.id = 6;
+  virtual_one.hardware_uri = "udp://127.0.0.1:19850";
+  virtual_one.hardware.virtual_crazyflie = true;
+  config::VehicleEntry external_sil = virtual_one;  // an external CrazySim: not ours
+  external_sil.id = 7;
+  external_sil.hardware.virtual_crazyflie = false;
+  swarm.vehicles = {sim_one, real_one, virtual_one, external_sil};
   const auto blimps = SimulatedBlimps(swarm);
-  ASSERT_EQ(blimps.size(), 1u);
+  ASSERT_EQ(blimps.size(), 2u);
+  EXPECT_EQ(blimps[1].id, 6u);
   EXPECT_EQ(blimps[0].id, 4u);
   EXPECT_EQ(blimps[0].true_params.body.mass_kg, 0.062);
   EXPECT_EQ(blimps[0].init.p_W_m, Eigen::Vector3d(1, 2, 1.5));

@@ -147,7 +147,8 @@ class Simulation {
   std::uint64_t tick_ = 0;
 };
 
-/// The swarm file's simulated vehicles (those without a hardware URI), as
+/// The swarm file's simulated vehicles (those without a hardware URI, and
+/// those whose hardware is a virtual Crazyflie), as
 /// the world sees them: true parameters, and the start pose level at the
 /// start yaw, at rest.
 std::vector<SimBlimpSpec> SimulatedBlimps(const config::SwarmConfig& swarm);
