@@ -8,9 +8,10 @@ target_compile_definitions(sblimp-launch PRIVATE
   SBLIMP_SIM_EXE="$<TARGET_FILE:sblimp-sim>"
   SBLIMP_AGENT_EXE="$<TARGET_FILE:sblimp-agent>"
   SBLIMP_RECORD_EXE="$<TARGET_FILE:sblimp-record>"
+  SBLIMP_BRIDGE_EXE="$<TARGET_FILE:sblimp-bridge>"
   SBLIMP_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
 # Building the launcher builds what it launches.
-add_dependencies(sblimp-launch sblimp-sim sblimp-agent sblimp-record)
+add_dependencies(sblimp-launch sblimp-sim sblimp-agent sblimp-record sblimp-bridge)
 if(TARGET sblimp-report)
   target_compile_definitions(sblimp-launch PRIVATE SBLIMP_REPORT_EXE="$<TARGET_FILE:sblimp-report>")
   add_dependencies(sblimp-launch sblimp-report)

@@ -3,8 +3,10 @@
 //   sblimp-launch deploy/swarms/NAME.yaml [--headless] [--duration S]
 //                 [--mode lockstep|realtime] [--seed N] [--out RUN_DIR]
 //
-// Starts the recorder, one sblimp-agent per simulated blimp and the world
-// (sblimp-sim, which the swarm file names), supervises them (a child that
+// Starts the recorder, one sblimp-agent per blimp, the world (sblimp-sim,
+// which the swarm file names) and, when the swarm has hardware vehicles,
+// sblimp-bridge (a virtual Crazyflie's blimp flies in the world, hosted by
+// sblimp-sim; a real one needs sblimp-mocap for its poses), supervises them (a child that
 // dies is reported, and restarted where the swarm file says
 // `restart: on-failure`), shows a live view unless headless, and at the end
 // (the duration reached, or Ctrl-C) stops every child and writes the run
@@ -12,6 +14,7 @@
 //   RUN_DIR/swarm.yaml, world.yaml   the configs the run used
 //   RUN_DIR/recording.sqlite         every topic (sblimp-record)
 //   RUN_DIR/sim_summary.json         the world's summary (steps, misses, contacts)
+//   RUN_DIR/bridge_summary.json      the bridge's, when it ran (links, latency)
 //   RUN_DIR/summary.json, plots/     per-vehicle scores (sblimp-report)
 //   RUN_DIR/logs/*.log               each child's output
 // Exit codes: 0 done; 1 a child failed (the world, or the report); 2 bad
@@ -91,6 +94,20 @@ int main(int argc, char** argv) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
     return 2;
   }
+  bool has_hardware = false, has_virtual = false, has_real = false;
+  for (const config::VehicleEntry& v : swarm.vehicles) {
+    if (v.hardware_uri.empty()) continue;
+    has_hardware = true;
+    (v.hardware.virtual_crazyflie ? has_virtual : has_real) = true;
+  }
+  if (has_virtual && mode != "realtime") {
+    std::cerr << "sblimp-launch: " << swarm_path
+              << ": virtual Crazyflies fly through the bridge in real time: use --mode realtime\n";
+    return 2;
+  }
+  if (has_real)
+    std::cerr << "sblimp-launch: real vehicles need their poses from sblimp-mocap run, "
+                 "started separately on the motion-capture network\n";
   if (run_dir.empty()) run_dir = DefaultRunDir(swarm_path);
   std::error_code ec;
   fs::create_directories(fs::path(run_dir) / "logs", ec);
@@ -120,7 +137,6 @@ int main(int argc, char** argv) {
                      "--force", "--domain", domain_text, "--mode", mode},
                     logs + "/record.log", false, 0});
     for (const config::VehicleEntry& v : swarm.vehicles) {
-      if (!v.hardware_uri.empty()) continue;  // the bridge's, not ours
       const std::string id = std::to_string(v.id);
       children.Start({"agent-" + id,
                       {Binary(SBLIMP_AGENT_EXE), "--vehicle", id, "--swarm", swarm_path, "--domain",
@@ -136,6 +152,11 @@ int main(int argc, char** argv) {
       sim_argv.push_back("--seed");
       sim_argv.push_back(std::to_string(seed));
     }
+    if (has_hardware)
+      children.Start({"bridge",
+                      {Binary(SBLIMP_BRIDGE_EXE), "--swarm", swarm_path, "--domain", domain_text,
+                       "--summary", (fs::path(run_dir) / "bridge_summary.json").string()},
+                      logs + "/bridge.log", false, 0});
     // The recorder and agents first: the world starts ticking once every
     // agent is ready, and the recorder has joined by then.
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -172,6 +193,15 @@ int main(int argc, char** argv) {
     while (std::getline(sim_log, line)) {
       if (line.rfind("sblimp-sim ", 0) == 0) in_summary = true;
       if (in_summary) std::cout << line << "\n";
+    }
+    if (has_hardware) {
+      std::ifstream bridge_log(logs + "/bridge.log");
+      bool in_bridge_summary = false;
+      while (std::getline(bridge_log, line)) {
+        if (line.rfind("sblimp-bridge: ", 0) == 0 && line.find(" vehicles, ") != std::string::npos)
+          in_bridge_summary = true;
+        if (in_bridge_summary) std::cout << line << "\n";
+      }
     }
     if (sim_code != 0) {
       std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs

@@ -1,0 +1,129 @@
+#pragma once
+/// @file
+/// BridgeNode: sblimp-bridge's DDS shell. It makes each real (or
+/// software-in-the-loop) Crazyflie of a swarm file appear on the same
+/// topics as a simulated blimp, so the same agent flies either.
+///
+/// Per vehicle, in its partition "v<id>":
+///   reads   VelocitySetpoint or FullStateSetpoint (the swarm file's
+///           `hardware.setpoint`), MocapPose, VehicleStatus (the agent's
+///           supervisor state);
+///   writes  Imu (the firmware's acc/gyro log block, ~100 Hz),
+///           OnboardEstimate, Battery, LinkStatus: topics the agent never
+///           writes, so nothing overwrites what it owns (design.md).
+/// Swarm-wide ("swarm"): reads EmergencyStop.
+///
+/// What goes up the radio, per vehicle:
+///   - the agent's setpoint as velocity_world (or full_state), sent as it
+///     arrives and re-sent by the Connection while it is valid
+///     (setpoint_valid_ms), so the firmware's 500 ms watchdog fires only
+///     when the agent is gone;
+///   - Stop (motors off) while the agent's supervisor is idle, armed on the
+///     ground or latched off;
+///   - the emergency stop (supervisor port, or the legacy packet on old
+///     firmware) while the swarm-wide stop is engaged or the agent reports
+///     EMERGENCY_STOP; setpoints are then not forwarded;
+///   - each tracked mocap pose as extpose (or a one-item packed pose).
+///
+/// Threads: DDS listeners only drop samples into a per-vehicle mailbox and
+/// wake the vehicle's link thread, which owns the Connection (one thread per
+/// Crazyradio dongle, serving every vehicle on it in turn, or per UDP link).
+/// Downlink samples are written from the link thread.
+///
+/// Stamps: see ClockOffset (bridge_topics.h).
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sblimp/config/swarm_config.h"
+#include "sblimp/connection/connection.h"
+#include "sblimp/dds/dds.h"
+#include "sblimp/link/uri.h"
+
+namespace sblimp::bridge {
+
+struct BridgeVehicle {
+  std::uint16_t id = 0;
+  link::LinkUri uri;
+  config::HardwareLink hardware;
+};
+
+struct BridgeOptions {
+  std::vector<BridgeVehicle> vehicles;
+  /// Shared by every vehicle; each vehicle's `hardware.controller` replaces
+  /// `controller`.
+  connection::ConnectionOptions connection;
+  /// [ms] how long the newest setpoint is re-sent without a newer one, in
+  /// [connection.setpoint_resend_ms, 450] (under the firmware's 500 ms).
+  int setpoint_valid_ms = 300;
+  /// [ms] LinkStatus period, [10, 10000].
+  int status_period_ms = 100;
+  /// Samples the setpoint latency histogram keeps (the newest), >= 1.
+  std::size_t latency_samples = 1 << 16;
+  /// Throws std::invalid_argument naming the bad field.
+  void Validate() const;
+};
+
+/// The hardware vehicles of a swarm file (those with a hardware uri),
+/// optionally only `only_ids` (empty: all). Throws config::ConfigError
+/// naming an id that is not a hardware vehicle of the file.
+std::vector<BridgeVehicle> HardwareVehicles(const config::SwarmConfig& swarm,
+                                            const std::vector<int>& only_ids);
+
+struct BridgeVehicleSummary {
+  std::uint16_t id = 0;
+  std::string uri;
+  std::string state;  ///< the connection's at the end
+  int protocol_version = -1;
+  std::uint64_t connects = 0, reconnects = 0;
+  std::uint64_t setpoints_forwarded = 0;  ///< agent setpoints sent up
+  std::uint64_t setpoints_rejected = 0;   ///< non-finite or not encodable
+  std::uint64_t stops = 0, emergency_stops = 0;
+  std::uint64_t poses_forwarded = 0, poses_untracked = 0;
+  std::uint64_t imu = 0, estimates = 0, batteries = 0;
+  std::uint64_t decode_errors = 0;
+  double ack_rate = -1;
+  double rtt_s = -1;
+  std::vector<std::string> warnings;
+};
+
+struct BridgeRunSummary {
+  double wall_time_s = 0;
+  bool interrupted = false;
+  /// [us] from a setpoint's arrival at the bridge (DDS listener) to its
+  /// packet handed to the link, over every forwarded setpoint.
+  double setpoint_latency_p50_us = 0;
+  double setpoint_latency_p99_us = 0;
+  std::uint64_t latency_count = 0;
+  std::vector<BridgeVehicleSummary> vehicles;
+  std::string Text() const;
+  std::string Json() const;
+};
+
+class BridgeNode {
+ public:
+  /// Creates readers, writers and one Connection per vehicle (links open on
+  /// the link threads). Throws std::invalid_argument for bad options,
+  /// dds::Error for DDS.
+  BridgeNode(const dds::Participant& participant, const BridgeOptions& options);
+  ~BridgeNode();
+  BridgeNode(const BridgeNode&) = delete;
+  BridgeNode& operator=(const BridgeNode&) = delete;
+
+  /// Runs the link threads until `stop` (checked every 20 ms) or
+  /// duration_s of wall time (< 0: no end), then stops every vehicle's
+  /// setpoint re-sends and joins the threads.
+  BridgeRunSummary Run(const std::atomic<bool>& stop, double duration_s = -1);
+
+  /// A snapshot of vehicle i's connection, from any thread.
+  connection::Status VehicleStatus(std::size_t i) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sblimp::bridge

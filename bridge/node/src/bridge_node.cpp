@@ -1,0 +1,528 @@
+#include "sblimp/bridge/bridge_node.h"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <variant>
+
+#include "sblimp/bridge/bridge_topics.h"
+
+namespace sblimp::bridge {
+namespace {
+
+using Steady = std::chrono::steady_clock;
+
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Steady::now().time_since_epoch())
+      .count();
+}
+std::int64_t RealtimeNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// The supervisor states in which the vehicle's motors must be off. Read
+// from the topic as bits: an unknown value is "fly" only if it is FLYING or
+// HOLD, never loaded as the enum type.
+enum class AgentIntent : std::uint8_t { kUnknown, kFly, kMotorsOff, kEmergencyStop };
+AgentIntent IntentOf(std::int32_t state_bits) {
+  switch (state_bits) {
+    case sblimp_SUPERVISOR_STATE_FLYING:
+    case sblimp_SUPERVISOR_STATE_HOLD:
+      return AgentIntent::kFly;
+    case sblimp_SUPERVISOR_STATE_IDLE:
+    case sblimp_SUPERVISOR_STATE_ARMED:
+    case sblimp_SUPERVISOR_STATE_MOTORS_OFF_LATCHED:
+      return AgentIntent::kMotorsOff;
+    case sblimp_SUPERVISOR_STATE_EMERGENCY_STOP:
+      return AgentIntent::kEmergencyStop;
+    default:
+      return AgentIntent::kMotorsOff;  // garbage: the safe choice
+  }
+}
+
+// Which thread serves a link: a Crazyradio dongle serves its vehicles in
+// turn; every UDP link has its own.
+std::string GroupKey(const BridgeVehicle& v) {
+  if (const auto* r = std::get_if<link::RadioUri>(&v.uri)) return "radio:" + std::to_string(r->dongle);
+  return "udp:" + std::to_string(v.id);
+}
+
+std::uint8_t PackedItemId(const BridgeVehicle& v) {
+  if (const auto* r = std::get_if<link::RadioUri>(&v.uri)) return r->address[4];
+  return static_cast<std::uint8_t>(v.id & 0xFF);
+}
+
+constexpr std::int64_t kEstopResend_ns = 500'000'000;  // UDP may drop it; the firmware latches
+
+}  // namespace
+
+void BridgeOptions::Validate() const {
+  if (vehicles.empty()) throw std::invalid_argument("vehicles: no hardware vehicle to bridge");
+  if (const std::string e = connection.Validate(); !e.empty())
+    throw std::invalid_argument("connection." + e);
+  if (setpoint_valid_ms < connection.setpoint_resend_ms || setpoint_valid_ms > 450)
+    throw std::invalid_argument("setpoint_valid_ms: must be in [setpoint_resend_ms, 450]");
+  if (status_period_ms < 10 || status_period_ms > 10000)
+    throw std::invalid_argument("status_period_ms: must be in [10, 10000]");
+  if (latency_samples < 1) throw std::invalid_argument("latency_samples: must be >= 1");
+  std::map<std::uint16_t, int> seen;
+  for (const BridgeVehicle& v : vehicles)
+    if (++seen[v.id] > 1)
+      throw std::invalid_argument("vehicles: vehicle " + std::to_string(v.id) + " twice");
+}
+
+std::vector<BridgeVehicle> HardwareVehicles(const config::SwarmConfig& swarm,
+                                            const std::vector<int>& only_ids) {
+  std::vector<BridgeVehicle> out;
+  for (const int id : only_ids) {
+    const config::VehicleEntry* e =
+        id >= 0 && id <= 65535 ? swarm.Find(static_cast<std::uint16_t>(id)) : nullptr;
+    if (e == nullptr || e->hardware_uri.empty())
+      throw config::ConfigError(swarm.source + ": vehicles: no hardware vehicle with id " +
+                                std::to_string(id));
+  }
+  for (const config::VehicleEntry& e : swarm.vehicles) {
+    if (e.hardware_uri.empty()) continue;
+    if (!only_ids.empty() &&
+        std::find(only_ids.begin(), only_ids.end(), static_cast<int>(e.id)) == only_ids.end())
+      continue;
+    const link::UriResult uri = link::ParseUri(e.hardware_uri);
+    if (!uri.ok)  // the loader checked it; a hand-built config may not have
+      throw config::ConfigError(swarm.source + ": vehicle " + std::to_string(e.id) + ": " +
+                                uri.error);
+    out.push_back(BridgeVehicle{e.id, uri.uri, e.hardware});
+  }
+  return out;
+}
+
+
+namespace {
+
+struct LinkGroup {
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool dirty = false;
+  std::vector<std::size_t> vehicles;  // indices into Impl::vehicles
+  std::thread thread;
+  void Notify() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      dirty = true;
+    }
+    wake.notify_one();
+  }
+};
+
+// What DDS delivered since the link thread last looked.
+struct Mailbox {
+  std::optional<sblimp_VelocitySetpoint> velocity;
+  std::optional<sblimp_FullStateSetpoint> full_state;
+  std::int64_t setpoint_arrival_ns = 0;  // steady
+  std::optional<sblimp_MocapPose> pose;
+  std::uint64_t poses_dropped = 0;  // overwritten before the link thread took them
+  std::optional<AgentIntent> intent;
+  ClockOffset clock;
+};
+
+struct VehicleRoute {
+  VehicleRoute(const dds::Participant& p, const BridgeVehicle& v, const BridgeOptions& o,
+               const dds::Topic<sblimp_Imu>& imu_topic,
+               const dds::Topic<sblimp_OnboardEstimate>& estimate_topic,
+               const dds::Topic<sblimp_Battery>& battery_topic,
+               const dds::Topic<sblimp_LinkStatus>& link_topic)
+      : spec(v),
+        publisher(p, dds::VehiclePartition(v.id)),
+        subscriber(p, dds::VehiclePartition(v.id)),
+        imu(publisher, imu_topic, dds::TopicQos<sblimp_Imu>(dds::RunMode::kRealtime)),
+        estimate(publisher, estimate_topic,
+                 dds::TopicQos<sblimp_OnboardEstimate>(dds::RunMode::kRealtime)),
+        battery(publisher, battery_topic, dds::TopicQos<sblimp_Battery>(dds::RunMode::kRealtime)),
+        link_status(publisher, link_topic,
+                    dds::TopicQos<sblimp_LinkStatus>(dds::RunMode::kRealtime)) {
+    connection::ConnectionOptions co = o.connection;
+    if (v.hardware.controller >= 0) co.controller = v.hardware.controller;
+    conn = std::make_unique<connection::Connection>(co, connection::Connection::FactoryFor(v.uri));
+    summary.id = v.id;
+    summary.uri = link::ToString(v.uri);
+    latency_ns.reserve(std::min<std::size_t>(o.latency_samples, 1 << 16));
+  }
+
+  BridgeVehicle spec;
+  dds::Publisher publisher;
+  dds::Subscriber subscriber;
+  dds::Writer<sblimp_Imu> imu;
+  dds::Writer<sblimp_OnboardEstimate> estimate;
+  dds::Writer<sblimp_Battery> battery;
+  dds::Writer<sblimp_LinkStatus> link_status;
+  std::unique_ptr<connection::Connection> conn;
+  LinkGroup* group = nullptr;
+
+  std::mutex mutex;  // guards box
+  Mailbox box;
+
+  // Link thread only.
+  ClockOffset clock;
+  float last_gyro_dps[3] = {0, 0, 0};
+  std::optional<AgentIntent> intent;
+  bool estopped = false;
+  std::int64_t last_estop_ns = 0;
+  std::int64_t next_status_ns = 0;
+  BridgeVehicleSummary summary;
+  std::vector<std::int64_t> latency_ns;
+  std::size_t latency_next = 0;
+
+  mutable std::mutex status_mutex;
+  connection::Status status;
+};
+
+}  // namespace
+
+struct BridgeNode::Impl {
+  Impl(const dds::Participant& participant, const BridgeOptions& opts)
+      : options(opts),
+        imu_topic(participant),
+        estimate_topic(participant),
+        battery_topic(participant),
+        link_topic(participant),
+        velocity_topic(participant),
+        full_state_topic(participant),
+        mocap_topic(participant),
+        status_topic(participant),
+        estop_topic(participant),
+        swarm(participant, dds::kSwarmPartition) {
+    options.Validate();
+    std::map<std::string, std::size_t> group_of;
+    vehicles.reserve(options.vehicles.size());
+    for (const BridgeVehicle& v : options.vehicles) {
+      vehicles.push_back(std::make_unique<VehicleRoute>(participant, v, options, imu_topic,
+                                                        estimate_topic, battery_topic, link_topic));
+      const std::string key = GroupKey(v);
+      if (group_of.count(key) == 0) {
+        group_of[key] = groups.size();
+        groups.push_back(std::make_unique<LinkGroup>());
+      }
+      LinkGroup& g = *groups[group_of[key]];
+      g.vehicles.push_back(vehicles.size() - 1);
+      vehicles.back()->group = &g;
+    }
+    for (auto& route : vehicles) AttachReaders(*route);
+    estop_reader.emplace(swarm, estop_topic, dds::TopicQos<sblimp_EmergencyStop>(dds::RunMode::kRealtime),
+                         8, [this](const sblimp_EmergencyStop& s, const dds_sample_info_t&) {
+                           swarm_estop.store(s.engaged);
+                           for (auto& g : groups) g->Notify();
+                         });
+  }
+
+  void AttachReaders(VehicleRoute& r) {
+    VehicleRoute* route = &r;
+    auto notify = [route] { route->group->Notify(); };
+    if (r.spec.hardware.setpoint == config::HardwareLink::Setpoint::kFullState) {
+      full_state_readers.emplace_back(
+          r.subscriber, full_state_topic,
+          dds::TopicQos<sblimp_FullStateSetpoint>(dds::RunMode::kRealtime), 4,
+          [route, notify](const sblimp_FullStateSetpoint& s, const dds_sample_info_t&) {
+            if (s.vehicle_id != route->spec.id) return;
+            {
+              std::lock_guard<std::mutex> lock(route->mutex);
+              route->box.full_state = s;
+              route->box.setpoint_arrival_ns = SteadyNs();
+            }
+            notify();
+          });
+    } else {
+      velocity_readers.emplace_back(
+          r.subscriber, velocity_topic,
+          dds::TopicQos<sblimp_VelocitySetpoint>(dds::RunMode::kRealtime), 4,
+          [route, notify](const sblimp_VelocitySetpoint& s, const dds_sample_info_t&) {
+            if (s.vehicle_id != route->spec.id) return;
+            {
+              std::lock_guard<std::mutex> lock(route->mutex);
+              route->box.velocity = s;
+              route->box.setpoint_arrival_ns = SteadyNs();
+            }
+            notify();
+          });
+    }
+    mocap_readers.emplace_back(
+        r.subscriber, mocap_topic, dds::TopicQos<sblimp_MocapPose>(dds::RunMode::kRealtime), 8,
+        [route, notify](const sblimp_MocapPose& s, const dds_sample_info_t&) {
+          if (s.vehicle_id != route->spec.id) return;
+          {
+            std::lock_guard<std::mutex> lock(route->mutex);
+            if (route->box.pose) ++route->box.poses_dropped;
+            route->box.pose = s;
+            route->box.clock.Observe(s.header.stamp_ns, RealtimeNs());
+          }
+          notify();
+        });
+    status_readers.emplace_back(
+        r.subscriber, status_topic, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kRealtime),
+        4, [route, notify](const sblimp_VehicleStatus& s, const dds_sample_info_t&) {
+          if (s.vehicle_id != route->spec.id) return;
+          std::int32_t bits = 0;  // read as bits (UBSan: never load a garbage enum)
+          static_assert(sizeof bits == sizeof s.state, "SupervisorState is 32-bit");
+          std::memcpy(&bits, &s.state, sizeof bits);
+          {
+            std::lock_guard<std::mutex> lock(route->mutex);
+            route->box.intent = IntentOf(bits);
+          }
+          notify();
+        });
+    // Telemetry from the firmware, written from the link thread.
+    r.conn->set_imu_callback([route](const connection::ImuSample& s) {
+      sblimp_Imu out{};
+      ToImu(route->spec.id, route->clock.ToSwarm(RealtimeNs()), s, &out);
+      std::copy(s.gyro_dps.begin(), s.gyro_dps.end(), route->last_gyro_dps);
+      route->imu.write(out);
+      ++route->summary.imu;
+    });
+    r.conn->set_estimate_callback([route](const connection::EstimateSample& s) {
+      sblimp_OnboardEstimate out{};
+      ToOnboardEstimate(route->spec.id, route->clock.ToSwarm(RealtimeNs()), s,
+                        route->last_gyro_dps, &out);
+      route->estimate.write(out);
+      ++route->summary.estimates;
+    });
+    r.conn->set_battery_callback([route](const connection::BatterySample& s) {
+      sblimp_Battery out{};
+      ToBattery(route->spec.id, route->clock.ToSwarm(RealtimeNs()), s, &out);
+      route->battery.write(out);
+      ++route->summary.batteries;
+    });
+  }
+
+  // One pass over a vehicle: drive its connection, then forward what DDS
+  // brought.
+  void Serve(VehicleRoute& r, std::int64_t now_ns) {
+    r.conn->Poll(now_ns);
+    Mailbox box;
+    {
+      std::lock_guard<std::mutex> lock(r.mutex);
+      box.velocity = std::exchange(r.box.velocity, std::nullopt);
+      box.full_state = std::exchange(r.box.full_state, std::nullopt);
+      box.setpoint_arrival_ns = r.box.setpoint_arrival_ns;
+      box.pose = std::exchange(r.box.pose, std::nullopt);
+      if (r.box.intent) r.intent = r.box.intent;
+      r.clock = r.box.clock;
+    }
+    const bool connected = r.conn->state() == connection::State::kConnected;
+    const bool estop = swarm_estop.load() || r.intent == AgentIntent::kEmergencyStop;
+    if (estop) {
+      if (connected && (!r.estopped || now_ns - r.last_estop_ns >= kEstopResend_ns)) {
+        if (r.conn->SendEmergencyStop()) {
+          ++r.summary.emergency_stops;
+          r.estopped = true;
+          r.last_estop_ns = now_ns;
+        }
+      }
+    } else {
+      r.estopped = false;
+      const bool new_setpoint = box.velocity || box.full_state;
+      if (new_setpoint && connected) ForwardSetpoint(r, box, now_ns);
+    }
+    if (box.pose && connected) {
+      const bool packed = r.spec.hardware.mocap == config::HardwareLink::MocapRoute::kPacked;
+      const std::optional<crtp::Message> m =
+          packed ? ToPackedPose(*box.pose, PackedItemId(r.spec)) : ToExtPose(*box.pose);
+      if (!m) ++r.summary.poses_untracked;
+      else if (r.conn->SendNow(*m)) ++r.summary.poses_forwarded;
+    }
+    if (now_ns >= r.next_status_ns) {
+      r.next_status_ns = now_ns + static_cast<std::int64_t>(options.status_period_ms) * 1'000'000;
+      connection::Status s = r.conn->status();
+      sblimp_LinkStatus out{};
+      ToLinkStatus(r.spec.id, r.clock.ToSwarm(RealtimeNs()), s, &out);
+      r.link_status.write(out);
+      std::lock_guard<std::mutex> lock(r.status_mutex);
+      r.status = std::move(s);
+    }
+  }
+
+  void ForwardSetpoint(VehicleRoute& r, const Mailbox& box, std::int64_t now_ns) {
+    const std::int64_t valid_ns = static_cast<std::int64_t>(options.setpoint_valid_ms) * 1'000'000;
+    // The agent is alive (it wrote a setpoint); what it wants depends on
+    // its supervisor: motors off unless it flies.
+    if (r.intent && *r.intent != AgentIntent::kFly) {
+      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.stops;
+      return;
+    }
+    const std::optional<crtp::Message> m =
+        box.full_state ? ToFullState(*box.full_state) : ToVelocityWorld(*box.velocity);
+    if (!m || !r.conn->SendSetpoint(*m, now_ns, valid_ns)) {
+      ++r.summary.setpoints_rejected;
+      return;
+    }
+    ++r.summary.setpoints_forwarded;
+    const std::int64_t latency = SteadyNs() - box.setpoint_arrival_ns;
+    if (r.latency_ns.size() < options.latency_samples) {
+      r.latency_ns.push_back(latency);
+    } else {
+      r.latency_ns[r.latency_next] = latency;
+      r.latency_next = (r.latency_next + 1) % r.latency_ns.size();
+    }
+  }
+
+  void LinkThread(LinkGroup& g) {
+    while (!stop_threads.load()) {
+      for (const std::size_t i : g.vehicles) Serve(*vehicles[i], SteadyNs());
+      std::unique_lock<std::mutex> lock(g.mutex);
+      // Woken at once by new DDS samples; otherwise every 1 ms, the
+      // Connection's own cadence (keepalives, re-sends, downlink polling).
+      g.wake.wait_for(lock, std::chrono::milliseconds(1), [&] { return g.dirty || stop_threads.load(); });
+      g.dirty = false;
+    }
+    for (const std::size_t i : g.vehicles) vehicles[i]->conn->ClearSetpoint();
+  }
+
+  BridgeOptions options;
+  dds::Topic<sblimp_Imu> imu_topic;
+  dds::Topic<sblimp_OnboardEstimate> estimate_topic;
+  dds::Topic<sblimp_Battery> battery_topic;
+  dds::Topic<sblimp_LinkStatus> link_topic;
+  dds::Topic<sblimp_VelocitySetpoint> velocity_topic;
+  dds::Topic<sblimp_FullStateSetpoint> full_state_topic;
+  dds::Topic<sblimp_MocapPose> mocap_topic;
+  dds::Topic<sblimp_VehicleStatus> status_topic;
+  dds::Topic<sblimp_EmergencyStop> estop_topic;
+  dds::Subscriber swarm;
+  std::vector<std::unique_ptr<VehicleRoute>> vehicles;
+  std::vector<std::unique_ptr<LinkGroup>> groups;
+  std::atomic<bool> swarm_estop{false};
+  std::atomic<bool> stop_threads{false};
+  // Readers last: they are deleted first, so no callback outlives a route.
+  std::vector<dds::ListenerReader<sblimp_VelocitySetpoint>> velocity_readers;
+  std::vector<dds::ListenerReader<sblimp_FullStateSetpoint>> full_state_readers;
+  std::vector<dds::ListenerReader<sblimp_MocapPose>> mocap_readers;
+  std::vector<dds::ListenerReader<sblimp_VehicleStatus>> status_readers;
+  std::optional<dds::ListenerReader<sblimp_EmergencyStop>> estop_reader;
+};
+
+BridgeNode::BridgeNode(const dds::Participant& participant, const BridgeOptions& options)
+    : impl_(std::make_unique<Impl>(participant, options)) {}
+
+BridgeNode::~BridgeNode() {
+  impl_->stop_threads.store(true);
+  for (auto& g : impl_->groups) {
+    g->Notify();
+    if (g->thread.joinable()) g->thread.join();
+  }
+}
+
+connection::Status BridgeNode::VehicleStatus(std::size_t i) const {
+  const VehicleRoute& r = *impl_->vehicles.at(i);
+  std::lock_guard<std::mutex> lock(r.status_mutex);
+  return r.status;
+}
+
+BridgeRunSummary BridgeNode::Run(const std::atomic<bool>& stop, double duration_s) {
+  Impl& m = *impl_;
+  const auto start = Steady::now();
+  m.stop_threads.store(false);
+  for (auto& g : m.groups) {
+    LinkGroup* group = g.get();
+    group->thread = std::thread([&m, group] { m.LinkThread(*group); });
+  }
+  while (!stop.load() &&
+         (duration_s < 0 || std::chrono::duration<double>(Steady::now() - start).count() < duration_s))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  m.stop_threads.store(true);
+  for (auto& g : m.groups) {
+    g->Notify();
+    if (g->thread.joinable()) g->thread.join();
+  }
+
+  BridgeRunSummary r;
+  r.wall_time_s = std::chrono::duration<double>(Steady::now() - start).count();
+  r.interrupted = stop.load();
+  std::vector<std::int64_t> latency;
+  for (auto& route : m.vehicles) {
+    const connection::Status s = route->conn->status();
+    BridgeVehicleSummary v = route->summary;
+    v.state = connection::ToString(s.state);
+    v.protocol_version = s.protocol_version;
+    v.connects = s.counters.connects;
+    v.reconnects = s.counters.reconnects;
+    v.decode_errors = s.counters.decode_errors;
+    v.ack_rate = s.link.ack_rate;
+    v.rtt_s = s.link.rtt_s;
+    v.warnings = s.warnings;
+    r.vehicles.push_back(std::move(v));
+    latency.insert(latency.end(), route->latency_ns.begin(), route->latency_ns.end());
+  }
+  r.latency_count = latency.size();
+  if (!latency.empty()) {
+    auto quantile = [&](double q) {
+      const auto k = static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1));
+      std::nth_element(latency.begin(), latency.begin() + static_cast<std::ptrdiff_t>(k),
+                       latency.end());
+      return static_cast<double>(latency[k]) * 1e-3;
+    };
+    r.setpoint_latency_p50_us = quantile(0.50);
+    r.setpoint_latency_p99_us = quantile(0.99);
+  }
+  return r;
+}
+
+std::string BridgeRunSummary::Text() const {
+  std::ostringstream o;
+  o << "sblimp-bridge: " << vehicles.size() << " vehicles, " << wall_time_s << " s"
+    << (interrupted ? " (interrupted)" : "") << "\n";
+  o << "  setpoint latency (DDS in -> packet out): p50 " << setpoint_latency_p50_us << " us, p99 "
+    << setpoint_latency_p99_us << " us over " << latency_count << "\n";
+  o << "  vehicle  state       proto  connects  setpoints  stops  estops  poses   imu    "
+       "estimates  battery  decode_err  ack_rate  uri\n";
+  for (const BridgeVehicleSummary& v : vehicles) {
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "  %7u  %-10s  %5d  %8llu  %9llu  %5llu  %6llu  %6llu  %5llu  %9llu  %7llu  "
+                  "%10llu  %8.3f  %s\n",
+                  v.id, v.state.c_str(), v.protocol_version,
+                  static_cast<unsigned long long>(v.connects),
+                  static_cast<unsigned long long>(v.setpoints_forwarded),
+                  static_cast<unsigned long long>(v.stops),
+                  static_cast<unsigned long long>(v.emergency_stops),
+                  static_cast<unsigned long long>(v.poses_forwarded),
+                  static_cast<unsigned long long>(v.imu),
+                  static_cast<unsigned long long>(v.estimates),
+                  static_cast<unsigned long long>(v.batteries),
+                  static_cast<unsigned long long>(v.decode_errors), v.ack_rate, v.uri.c_str());
+    o << line;
+    for (const std::string& w : v.warnings) o << "           warning: " << w << "\n";
+  }
+  return o.str();
+}
+
+std::string BridgeRunSummary::Json() const {
+  std::ostringstream o;
+  o << "{\"wall_time_s\": " << wall_time_s << ", \"interrupted\": " << (interrupted ? "true" : "false")
+    << ", \"setpoint_latency_p50_us\": " << setpoint_latency_p50_us
+    << ", \"setpoint_latency_p99_us\": " << setpoint_latency_p99_us
+    << ", \"latency_count\": " << latency_count << ", \"vehicles\": [";
+  for (std::size_t i = 0; i < vehicles.size(); ++i) {
+    const BridgeVehicleSummary& v = vehicles[i];
+    o << (i ? ", " : "") << "{\"id\": " << v.id << ", \"uri\": \"" << v.uri << "\", \"state\": \""
+      << v.state << "\", \"protocol_version\": " << v.protocol_version
+      << ", \"connects\": " << v.connects << ", \"reconnects\": " << v.reconnects
+      << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
+      << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
+      << ", \"emergency_stops\": " << v.emergency_stops
+      << ", \"poses_forwarded\": " << v.poses_forwarded
+      << ", \"poses_untracked\": " << v.poses_untracked << ", \"imu\": " << v.imu
+      << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries
+      << ", \"decode_errors\": " << v.decode_errors << ", \"ack_rate\": " << v.ack_rate
+      << ", \"rtt_s\": " << v.rtt_s << "}";
+  }
+  o << "]}\n";
+  return o.str();
+}
+
+}  // namespace sblimp::bridge
