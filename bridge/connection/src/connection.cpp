@@ -122,6 +122,7 @@ std::string ConnectionOptions::Validate() const {
       {"request_retries", request_retries, 0, 1000},
       {"receive_wait_ms", receive_wait_ms, 0, 5},
       {"max_packets_per_poll", max_packets_per_poll, 1, 10000},
+      {"poll_budget_ms", poll_budget_ms, 1, 100},
   };
   for (const Check& c : checks) {
     if (c.value < c.lo || c.value > c.hi) return RangeError(c.name, c.lo, c.hi, c.value);
@@ -488,7 +489,10 @@ struct Connection::Impl {
 
   void OnTocItem(TocKind kind, std::uint16_t id, std::uint8_t type, const crtp::Name& group,
                  const crtp::Name& name) {
-    if (id != toc_index) return;  // a late duplicate of an earlier item (cflib ignores it too)
+    if (id != toc_index) {  // a late duplicate of an earlier item (cflib ignores it too)
+      ++st.counters.ignored_packets;
+      return;
+    }
     Answered();
     Toc& toc = kind == TocKind::kLog ? log_toc : param_toc;
     const TocStatus& ts = kind == TocKind::kLog ? st.log_toc : st.param_toc;
@@ -897,7 +901,10 @@ struct Connection::Impl {
       return;
     }
     CheckRequestTimeout();
+    const std::int64_t budget_end =
+        clock ? clock() + static_cast<std::int64_t>(opt.poll_budget_ms) * kNsPerMs : 0;
     for (int i = 0; link && i < opt.max_packets_per_poll; ++i) {
+      if (clock && i > 0 && clock() >= budget_end) break;
       crtp::Packet p;
       const link::LinkOutcome r = link->Receive(&p, i == 0 ? opt.receive_wait_ms : 0);
       if (r != link::LinkOutcome::kOk) break;
@@ -911,7 +918,8 @@ struct Connection::Impl {
            (st.state == State::kConnected ? "connected" : StepName()) + ")");
       return;
     }
-    if (setpoint_valid) {
+    // Re-send only once this link's protocol is known (it picks the encoding).
+    if (setpoint_valid && st.protocol_version >= 0) {
       if (now_ns >= setpoint_until_ns) {
         setpoint_valid = false;  // expired: let the firmware's watchdog act
       } else if (now_ns - setpoint_last_ns >=
@@ -950,7 +958,7 @@ ConnectionOptions Checked(ConnectionOptions o) {
 
 Connection::Connection(ConnectionOptions options, LinkFactory factory)
     : impl_(std::make_unique<Impl>(Checked(std::move(options)), std::move(factory))) {
-  impl_->SetState(State::kLost, "not opened yet");
+  impl_->SetState(State::kConnecting, "not opened yet: the first Poll opens the link");
 }
 
 Connection::Connection(ConnectionOptions options, std::unique_ptr<link::CrtpLink> link,

@@ -162,6 +162,33 @@ TEST_F(ConnectionTest, ConnectsInCflibOrder) {
   EXPECT_TRUE(cf_.Seen<crtp::ParamWriteRequest>().empty());
 }
 
+TEST_F(ConnectionTest, RoundTripTimeOfTheLastRequest) {
+  cf_.reply_delay_ms = 20;  // e.g. a busy radio channel
+  auto c = Make(Opts());
+  ASSERT_TRUE(Connect(*c, 5000));
+  EXPECT_NEAR(c->status().link.rtt_s, 0.020, 1e-9);
+  // With a clock, the round trip is timed by it rather than by Poll's now.
+  auto d = Make(Opts());
+  std::int64_t fake_clock_ns = 0;
+  d->set_clock([&] { return fake_clock_ns += 7 * kMs; });
+  ASSERT_TRUE(Connect(*d, 5000));
+  EXPECT_GT(d->status().link.rtt_s, 0.0);
+  EXPECT_LT(d->status().link.rtt_s, 0.1);
+}
+
+TEST_F(ConnectionTest, StaleTocItemRepliesAreIgnored) {
+  auto c = Make(Opts());
+  Step(*c);  // probe, TOC info and the first items (max_packets_per_poll per Poll)
+  ASSERT_EQ(c->state(), State::kConnecting);
+  ASSERT_EQ(c->status().log_toc.known, false);
+  crtp::LogTocItem stale{0, 7, FakeCrazyflie::N("bogus"), FakeCrazyflie::N("var")};
+  cf_.Push(stale, 0);
+  ASSERT_TRUE(Connect(*c));
+  EXPECT_EQ(c->log_toc().items[0].group, cf_.log_toc[0].group);
+  EXPECT_EQ(c->log_toc().Find("bogus.var"), nullptr);
+  EXPECT_GE(c->status().counters.ignored_packets, 1u);
+}
+
 TEST_F(ConnectionTest, ProbeIsResentWhenUnanswered) {
   cf_.mute = true;
   ConnectionOptions o = Opts();

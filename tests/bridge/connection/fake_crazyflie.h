@@ -84,6 +84,7 @@ class FakeCrazyflie {
   std::map<std::uint8_t, std::uint8_t> create_errno;  // block id -> errno for create
   bool mute = false;            // no replies, no log data
   int truncate_log_item = -1;   // index whose next reply is sent cut short (once)
+  int reply_delay_ms = 0;       // replies to requests become readable this much later
 
   // What it saw.
   std::vector<Received> rx;
@@ -93,11 +94,29 @@ class FakeCrazyflie {
   std::map<std::uint8_t, FakeBlock> blocks;
 
   std::int64_t now_ms = 0;
-  std::deque<crtp::Packet> out;
+  struct Out {
+    std::int64_t ready_ms;
+    crtp::Packet packet;
+  };
+  std::deque<Out> out;
 
-  void Push(const crtp::Message& m) {
+  // Queues a reply (readable after reply_delay_ms); log data uses delay 0.
+  void PushPacket(const crtp::Packet& p, int delay_ms) { out.push_back({now_ms + delay_ms, p}); }
+  void Push(const crtp::Message& m) { Push(m, reply_delay_ms); }
+  void Push(const crtp::Message& m, int delay_ms) {
     auto p = crtp::Encode(m, protocol_version);
-    if (p.ok()) out.push_back(p.value());
+    if (p.ok()) PushPacket(p.value(), delay_ms);
+  }
+  // The first packet that is readable now, in queue order.
+  bool Pop(crtp::Packet* p) {
+    for (auto it = out.begin(); it != out.end(); ++it) {
+      if (it->ready_ms <= now_ms) {
+        *p = it->packet;
+        out.erase(it);
+        return true;
+      }
+    }
+    return false;
   }
 
   static crtp::Name N(const std::string& s) {
@@ -133,10 +152,10 @@ class FakeCrazyflie {
         truncate_log_item = -1;
         // The header, the id and half a name: a reply cut short.
         auto cut = crtp::Packet::FromParts(pk.value().header(), pk.value().data(), 6);
-        out.push_back(cut.value());
+        PushPacket(cut.value(), reply_delay_ms);
         return;
       }
-      out.push_back(pk.value());
+      PushPacket(pk.value(), reply_delay_ms);
     } else if (std::holds_alternative<crtp::ParamTocInfoRequest>(m)) {
       Push(crtp::ParamTocInfo{static_cast<std::uint16_t>(param_toc.size()), param_crc});
     } else if (const auto* pi = std::get_if<crtp::ParamTocItemRequest>(&m)) {
@@ -182,7 +201,7 @@ class FakeCrazyflie {
         d.block_id = id;
         d.timestamp_ms = static_cast<std::uint32_t>((b.next_ms + ts_offset_ms) & 0xFFFFFF);
         for (const auto& e : b.entries) AppendValue(e, &d.values);
-        Push(d);
+        Push(d, 0);
         b.next_ms += b.period_ms;
       }
     }
@@ -224,9 +243,7 @@ class FakeLink final : public link::CrtpLink {
     return link::LinkOutcome::kOk;
   }
   link::LinkOutcome Receive(crtp::Packet* packet, int /*timeout_ms*/) override {
-    if (cf_->out.empty()) return link::LinkOutcome::kTimeout;
-    *packet = cf_->out.front();
-    cf_->out.pop_front();
+    if (!cf_->Pop(packet)) return link::LinkOutcome::kTimeout;
     ++c_.packets_received;
     return link::LinkOutcome::kOk;
   }

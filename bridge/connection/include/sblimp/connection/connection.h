@@ -101,7 +101,10 @@ struct ConnectionOptions {
   /// Longest single wait on the link inside Poll, ms. Range 0..5.
   int receive_wait_ms = 1;
   /// Most downlink packets handled per Poll. Range 1..10000.
-  int max_packets_per_poll = 64;
+  int max_packets_per_poll = 16;
+  /// With set_clock(): Poll stops draining the link after this long, ms.
+  /// Range 1..100.
+  int poll_budget_ms = 3;
 
   /// Use the on-disk TOC cache.
   bool toc_cache = true;
@@ -112,9 +115,11 @@ struct ConnectionOptions {
   std::string Validate() const;
 };
 
-/// One imu block record.
+/// One imu block record. firmware_ms in every sample is the firmware's
+/// 24-bit ms tick unwrapped to 64 bits; the unwrapping restarts with each
+/// connection (the vehicle may have rebooted).
 struct ImuSample {
-  std::int64_t firmware_ms = 0;     ///< firmware tick, 24-bit wire value unwrapped
+  std::int64_t firmware_ms = 0;     ///< firmware tick, ms, unwrapped
   std::array<float, 3> accel_g{};   ///< acc.{x,y,z}, g, body frame
   std::array<float, 3> gyro_dps{};  ///< gyro.{x,y,z}, deg/s, body frame
   std::int64_t host_ns = 0;         ///< now_ns of the Poll that received it
@@ -215,7 +220,8 @@ class Connection {
   /// A steady clock, ns (same epoch as Poll's now_ns).
   using Clock = std::function<std::int64_t()>;
 
-  /// Opens nothing yet: the first Poll calls the factory.
+  /// Opens nothing yet: the first Poll calls the factory. The state starts
+  /// as kConnecting.
   Connection(ConnectionOptions options, LinkFactory factory);
   /// Starts from a link that is already open; the factory reopens it after
   /// a loss. A null link behaves like the constructor above.
