@@ -9,9 +9,18 @@
 // announces; decode that reply to learn it). --up-axis adds each body's pose
 // in sblimp's world frame; --clock-hz (NAT_SERVERINFO's clock) adds latency.
 //
-// A later `run` subcommand will stream NatNet to DDS; this tool has no DDS.
+//   sblimp-mocap run --swarm FILE [--natnet-version V] [--multicast GROUP | --unicast]
+//                    [--data-port P] [--local-ip IP] [--server IP] [--command-port P]
+//                    [--replay FILE.csv] [--rate-hz R] [--up-axis y|z] [--latency-ms MS]
+//                    [--clock-hz HZ] [--mode realtime|lockstep] [--domain D]
+//                    [--duration S] [--wait-readers S]
 //
-// Exit codes: 0 decoded; 2 malformed packet or bad arguments.
+// run: NatNet frames (live, or a replay CSV) to DDS MocapPose and Tick for
+// every real vehicle of the swarm file (mocap_run.h, mocap_topics.h). Only
+// `run` needs DDS; without SBLIMP_WITH_DDS the tool has `decode` only.
+//
+// Exit codes: 0 decoded / stopped normally; 1 run: socket or DDS failure;
+// 2 malformed packet, bad arguments or a bad swarm file.
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdint>
@@ -28,6 +37,14 @@
 #include "sblimp/natnet/hex.h"
 #include "sblimp/natnet/json.h"
 #include "sblimp/natnet/version.h"
+
+#ifdef SBLIMP_MOCAP_WITH_RUN
+#include <atomic>
+#include <csignal>
+
+#include "mocap_run.h"
+#include "mocap_topics.h"
+#endif
 
 namespace natnet = sblimp::natnet;
 
@@ -112,10 +129,54 @@ int Decode(const DecodeOptions& o) {
   return kExitOk;
 }
 
+#ifdef SBLIMP_MOCAP_WITH_RUN
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) { g_stop.store(true); }
+
+void AddRunOptions(CLI::App* run, sblimp::mocap::RunOptions* o) {
+  run->add_option("--swarm", o->swarm_path, "swarm file: its vehicles with hardware.uri are real")
+      ->required();
+  run->add_option("--natnet-version", o->natnet_version,
+                  "NatNet version the server streams (live; NAT_SERVERINFO's when --server)");
+  run->add_option("--multicast", o->multicast_group, "multicast group (live)")
+      ->capture_default_str();
+  run->add_flag("--unicast", o->unicast, "receive unicast on --local-ip, join no group (live)");
+  run->add_option("--data-port", o->data_port, "NatNet data port [1, 65535]")
+      ->capture_default_str();
+  run->add_option("--local-ip", o->local_ip, "interface address: multicast join, unicast bind")
+      ->capture_default_str();
+  run->add_option("--server", o->server_ip,
+                  "Motive host: send NAT_CONNECT to learn the version and clock (live)");
+  run->add_option("--command-port", o->command_port, "Motive's command port [1, 65535]")
+      ->capture_default_str();
+  run->add_option("--replay", o->replay_path,
+                  "play a CSV (t_s,rigid_body_id,x,y,z,qw,qx,qy,qz,"
+                  "tracking_valid) instead of the network");
+  run->add_option("--rate-hz", o->rate_hz,
+                  "replay at this frame rate [Hz] (0 < R <= 1000) instead of the recorded timing");
+  run->add_option("--up-axis", o->up_axis, "Motive's streaming Up Axis (y or z)")
+      ->capture_default_str();
+  run->add_option("--latency-ms", o->latency_ms,
+                  "latency assumed when the server measures none [ms], [0, 1000]")
+      ->capture_default_str();
+  run->add_option("--clock-hz", o->clock_hz,
+                  "server clock [ticks/s] when no NAT_SERVERINFO is asked for (measures latency)");
+  run->add_option("--mode", o->mode,
+                  "QoS of the agents: realtime (best effort) or lockstep "
+                  "(reliable)")
+      ->capture_default_str();
+  run->add_option("--domain", o->domain, "DDS domain id [0, 232] (default $SBLIMP_DOMAIN or 0)");
+  run->add_option("--duration", o->duration_s, "stop after S seconds (0: until SIGINT/SIGTERM)");
+  run->add_option("--wait-readers", o->wait_readers_s,
+                  "wait up to S s [0, 60] for readers of every vehicle's MocapPose and Tick "
+                  "before the first frame (live: datagrams wait in the socket)");
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"OptiTrack NatNet tools for sblimp (decode now; run, NatNet to DDS, later)"};
+  CLI::App app{"OptiTrack NatNet tools for sblimp: decode a datagram; run, NatNet to DDS"};
   app.require_subcommand(1);
 
   DecodeOptions decode;
@@ -132,6 +193,14 @@ int main(int argc, char** argv) {
   decode_cmd->add_option("hex", decode.hex, "the datagram as hex, header included; - for stdin")
       ->required();
 
+#ifdef SBLIMP_MOCAP_WITH_RUN
+  sblimp::mocap::RunOptions run;
+  run.domain = sblimp::mocap::DefaultDomain();
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Stream NatNet (or a replay) to DDS MocapPose and Tick for the swarm's real vehicles");
+  AddRunOptions(run_cmd, &run);
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,5 +208,15 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitMalformed;
   }
   if (*decode_cmd) return Decode(decode);
+#ifdef SBLIMP_MOCAP_WITH_RUN
+  if (*run_cmd) {
+    if (run.mode != "realtime" && run.mode != "lockstep")
+      return Error("--mode must be realtime or lockstep, not \"" + run.mode + "\"");
+    run.reliable = run.mode == "lockstep";
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    return sblimp::mocap::Run(run, g_stop);
+  }
+#endif
   return kExitMalformed;  // unreachable: require_subcommand(1)
 }

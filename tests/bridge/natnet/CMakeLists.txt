@@ -7,11 +7,38 @@
 # sblimp-mocap, the fuzzer starts from them.
 set(NATNET_FRAMES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/frames)
 
-foreach(unit version frame_decoder server_info frame_convert replay json hex)
+foreach(unit version frame_decoder server_info frame_convert replay json hex router)
   sblimp_add_gtest(NAME natnet_${unit}_test SOURCES ${unit}_test.cpp LIBS sblimp::natnet)
   target_compile_definitions(natnet_${unit}_test
     PRIVATE SBLIMP_NATNET_FRAMES_DIR="${NATNET_FRAMES_DIR}")
 endforeach()
+
+# The NatNet client's sockets on loopback (unicast to 127.0.0.1, ephemeral
+# ports, so parallel runs never collide).
+sblimp_add_gtest(NAME natnet_receiver_test SOURCES receiver_test.cpp LIBS sblimp::natnet_udp)
+
+# --- sblimp-mocap run over DDS -----------------------------------------------
+# The binary against in-process readers in each vehicle partition: a replay
+# CSV, and datagrams sent to it on 127.0.0.1. Label "dds" (not unit: the
+# ASan run skips it), one at a time (processes and timing). DDS domains
+# 230..231.
+if(SBLIMP_WITH_DDS)
+  sblimp_add_gtest(NAME natnet_mocap_run_test SOURCES mocap_run_test.cpp
+    LIBS sblimp::idl LABELS "dds" DDS_DOMAIN 230)
+  set(mocap_run_work ${CMAKE_CURRENT_BINARY_DIR}/mocap_run_work)
+  file(MAKE_DIRECTORY ${mocap_run_work})
+  target_compile_definitions(natnet_mocap_run_test PRIVATE
+    SBLIMP_MOCAP_PATH="$<TARGET_FILE:sblimp-mocap>"
+    SBLIMP_NATNET_SWARMS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/swarms"
+    SBLIMP_NATNET_WORK_DIR="${mocap_run_work}")
+  add_dependencies(natnet_mocap_run_test sblimp-mocap)
+  set(serial "${CMAKE_CURRENT_BINARY_DIR}/natnet_mocap_run_serial.cmake")
+  file(WRITE ${serial}
+    "if(natnet_mocap_run_test_TESTS)\n"
+    "  set_tests_properties(\${natnet_mocap_run_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${serial})
+endif()
 
 # --- sblimp-mocap decode ----------------------------------------------------
 # natnet_cli_test(<name> EXIT <code> ARGS <args...> [HEX_FILE <f> HEX_VIA <how>]
@@ -95,6 +122,38 @@ natnet_cli_test(decode_negative_clock_fails EXIT 2 ARGS decode --natnet 4.1 --cl
 natnet_cli_test(decode_zero_clock_fails EXIT 2 ARGS decode --natnet 4.1 --clock-hz 0
   HEX "07000000" STDERR "--clock-hz must be a positive integer")
 natnet_cli_test(help_succeeds EXIT 0 ARGS decode --help STDOUT "--natnet")
+
+# --- sblimp-mocap run: bad arguments and swarm files exit 2 (before any DDS)
+if(SBLIMP_WITH_DDS)
+  set(two_real ${CMAKE_CURRENT_SOURCE_DIR}/swarms/two_real_one_sim.yaml)
+  natnet_cli_test(run_without_swarm_fails EXIT 2 ARGS run --replay x.csv
+    STDERR "--swarm is required")
+  natnet_cli_test(run_missing_swarm_file_fails EXIT 2 ARGS run --swarm /nonexistent.yaml
+    --replay x.csv STDERR "nonexistent\\.yaml")
+  natnet_cli_test(run_no_real_vehicle_fails EXIT 2
+    ARGS run --swarm ${PROJECT_SOURCE_DIR}/deploy/swarms/empty_one.yaml --natnet-version 4.1
+    STDERR "no real vehicle")
+  natnet_cli_test(run_duplicate_rigid_body_fails EXIT 2
+    ARGS run --swarm ${CMAKE_CURRENT_SOURCE_DIR}/swarms/duplicate_rigid_body.yaml
+    --natnet-version 4.1 STDERR "rigid body 4 is mapped to vehicles 1 and 4")
+  natnet_cli_test(run_live_without_version_fails EXIT 2 ARGS run --swarm ${two_real}
+    STDERR "needs --natnet-version, or --server")
+  natnet_cli_test(run_unsupported_version_fails EXIT 2 ARGS run --swarm ${two_real}
+    --natnet-version 2.9 STDERR "not supported")
+  natnet_cli_test(run_bad_rate_fails EXIT 2 ARGS run --swarm ${two_real} --replay x.csv
+    --rate-hz 5000 STDERR "--rate-hz must be in")
+  natnet_cli_test(run_rate_without_replay_fails EXIT 2 ARGS run --swarm ${two_real}
+    --natnet-version 4.1 --rate-hz 100 STDERR "--rate-hz needs --replay")
+  natnet_cli_test(run_bad_replay_fails EXIT 2 ARGS run --swarm ${two_real}
+    --replay ${PROJECT_SOURCE_DIR}/README.md STDERR "README\\.md: line 1")
+  natnet_cli_test(run_bad_multicast_group_fails EXIT 2 ARGS run --swarm ${two_real}
+    --natnet-version 4.1 --multicast 10.1.2.3 STDERR "not an IPv4 multicast address")
+  natnet_cli_test(run_bad_mode_fails EXIT 2 ARGS run --swarm ${two_real} --natnet-version 4.1
+    --mode fast STDERR "--mode must be realtime or lockstep")
+  natnet_cli_test(run_bad_up_axis_fails EXIT 2 ARGS run --swarm ${two_real} --natnet-version 4.1
+    --up-axis x STDERR "--up-axis must be y or z")
+  natnet_cli_test(run_help_succeeds EXIT 0 ARGS run --help STDOUT "--wait-readers")
+endif()
 
 # The same JSON check straight on the binary, with ctest's own regex.
 file(READ ${NATNET_FRAMES_DIR}/natnet30_one_body.hex natnet30_text)
