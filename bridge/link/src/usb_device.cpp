@@ -148,6 +148,9 @@ OpenedUsbDevice OpenCrazyradio(int dongle_index) {
   if (radios_seen == 0) {
     out.error = "no Crazyradio (USB 1915:7777) found; " + std::to_string(count) +
                 " USB devices seen";
+    // Seeing no device at all usually means USB is not visible here, not that
+    // the dongle is unplugged.
+    if (count == 0) out.error += " (is /dev/bus/usb visible, e.g. passed into the container?)";
   } else {
     out.error = who + " not found: only " + std::to_string(radios_seen) +
                 " Crazyradio(s) among " + std::to_string(count) + " USB devices";

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fake_usb_device.h"
@@ -93,6 +94,31 @@ TEST(RadioLink, SwitchingLinksSendsOnlyChangedSettings) {
   rig.log->Take();
   ASSERT_EQ(a.Send(stop), LinkOutcome::kOk);
   EXPECT_EQ(rig.log->CountPrefix("ctrl"), 3u);  // channel, rate, address all differ
+}
+
+TEST(RadioLink, LinksOnTwoThreadsAlwaysSendWithTheirOwnAddress) {
+  Rig rig;
+  rig.log->responder = [](const Bytes&) { return Bytes{0x01}; };
+  RadioLink a(rig.radio, Uri("radio://0/80/2M/E7E7E7E70A"), Plain());
+  RadioLink b(rig.radio, Uri("radio://0/80/2M/E7E7E7E70B"), Plain());
+  const auto run = [](RadioLink* link, std::uint8_t tag) {
+    for (int i = 0; i < 200; ++i) EXPECT_EQ(link->Send(P({0x7C, tag})), LinkOutcome::kOk);
+  };
+  std::thread ta(run, &a, std::uint8_t{0x0A});
+  std::thread tb(run, &b, std::uint8_t{0x0B});
+  ta.join();
+  tb.join();
+  // Replay the log: each frame's tag must equal the last address byte set.
+  std::string address;
+  int frames = 0;
+  for (const auto& line : rig.log->lines) {
+    if (line.rfind("ctrl 0x40 req=0x02", 0) == 0) address = line.substr(line.size() - 2);
+    if (line.rfind("bulk_out", 0) == 0) {
+      ++frames;
+      EXPECT_EQ(line.substr(line.size() - 2), address) << line;
+    }
+  }
+  EXPECT_EQ(frames, 400);
 }
 
 TEST(RadioLink, SafelinkBitsToggleAndDuplicatesAreDropped) {

@@ -37,8 +37,8 @@
 ///   too; send_failures is the failed subset); attempts counts every
 ///   transmission: first tries, resends, polls and safelink handshakes;
 ///   acked the acked ones; polls the null packets sent by Receive().
-/// - Latency: the wall time of each exchange (bulk OUT to status IN),
-///   seconds; mean over the link's life, or over a window from differences
+/// - Latency: the wall time of each exchange (settings switch if any, bulk
+///   OUT, status IN), seconds; mean over the link's life, or over a window from differences
 ///   of latency_sum_s() and exchanges().
 /// - Not thread-safe itself (one owner per link); links sharing a radio may
 ///   live on different threads.
@@ -83,6 +83,9 @@ class RadioLink final : public CrtpLink {
   LinkCounters counters() const override { return counters_; }
   std::string uri() const override { return uri_text_; }
 
+  /// The radio this link shares, e.g. for packed extpose broadcasts to all
+  /// Crazyflies on its channel (Crazyradio::SendBroadcast).
+  const std::shared_ptr<Crazyradio>& radio() const { return radio_; }
   /// True once the Crazyflie echoed the safelink request.
   bool safelink_active() const { return safelink_ == Safelink::kOn; }
   /// Round-trip time of the last exchange, s (0 before the first).

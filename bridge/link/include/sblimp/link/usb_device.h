@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 
 // libusb stays a private dependency of sblimp_link: only its opaque types are
 // named here.
