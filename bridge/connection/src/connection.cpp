@@ -361,6 +361,8 @@ struct Connection::Impl {
     latest = EstimateSample{};
     ping_outstanding = false;
     snap_have = false;
+    st.link.ack_rate = -1;
+    st.link.retries_last_s = 0;
   }
 
   void Adopt(std::unique_ptr<link::CrtpLink> l) {

@@ -550,6 +550,30 @@ TEST_F(ConnectionTest, EmergencyStopUsesTheSupervisorAndClearsTheSetpoint) {
   EXPECT_EQ(c->status().counters.sent_now, 2u);
 }
 
+TEST_F(ConnectionTest, EmergencyStopBeforeTheProbeSendsBothForms) {
+  cf_.mute = true;
+  auto c = Make(Opts());
+  Step(*c);
+  ASSERT_EQ(c->protocol_version(), -1);
+  const std::size_t n = cf_.rx.size();
+  ASSERT_TRUE(c->SendEmergencyStop());
+  ASSERT_EQ(cf_.rx.size(), n + 2);
+  EXPECT_EQ(cf_.rx[n].packet.port_number(), 9);
+  EXPECT_EQ(cf_.rx[n + 1].packet.port_number(), 6);
+}
+
+TEST_F(ConnectionTest, ConsoleTextReachesItsCallback) {
+  auto c = Make(Opts());
+  std::string text;
+  c->set_console_callback([&](std::string_view t) { text += t; });
+  ASSERT_TRUE(Connect(*c));
+  crtp::ConsoleText m;
+  for (char ch : std::string("SYS: hi\n")) m.text.push_back(static_cast<std::uint8_t>(ch));
+  cf_.Push(m, 0);
+  Step(*c);
+  EXPECT_EQ(text, "SYS: hi\n");
+}
+
 // --- loss and reconnect ------------------------------------------------------------
 
 TEST_F(ConnectionTest, SilenceIsLostThenReconnectsWithBackoffFromTheCache) {

@@ -29,10 +29,14 @@
 ///                BatterySample callbacks (called from inside Poll). The
 ///                setpoint given to SendSetpoint is re-sent every
 ///                setpoint_resend_ms while it is valid. When nothing was sent
-///                for keepalive_ms, a null packet goes out (or, when the
-///                downlink has been quiet for link_timeout_ms / 2, a
-///                protocol version request, whose answer proves the peer is
-///                alive even with no log block running).
+///                for keepalive_ms, a null packet goes out. When the downlink
+///                has been quiet for link_timeout_ms / 2, a protocol version
+///                request goes out (a ping): its answer proves the peer
+///                alive even with no log block running.
+///                Note: the firmware's 5-minute power-off on battery
+///                (pm_stm32f4.c) counts time since the last *setpoint*
+///                (commanderGetInactivityTime), so null packets alone do not
+///                hold it off; only the agent's setpoints do.
 ///   kLost        link->lost(), no downlink packet for link_timeout_ms, or a
 ///                connect step out of retries: the link is closed; after
 ///                reconnect_backoff_ms (doubling per failed attempt up to
@@ -176,13 +180,13 @@ struct ConnectionCounters {
   std::uint64_t send_errors = 0;        ///< Send() returned kError
   std::uint64_t request_resends = 0;    ///< connect-sequence requests re-sent after a timeout
   std::uint64_t connects = 0;           ///< times kConnected was reached
-  std::uint64_t reconnect_attempts = 0; ///< factory calls after a loss
+  std::uint64_t reconnect_attempts = 0; ///< factory calls after a loss or a failed open
   std::uint64_t reconnects = 0;         ///< times kConnected was reached again after a loss
 };
 
 struct LinkQuality {
   /// d(acked)/d(attempts) over the last full second of LinkCounters
-  /// snapshots; -1 before the first second or when nothing was sent.
+  /// snapshots; -1 before the link's first second or when nothing was sent.
   double ack_rate = -1;
   std::uint64_t retries = 0;        ///< link resends (attempts - packets_sent), cumulative, this link
   std::uint64_t retries_last_s = 0; ///< of which in the last full second
