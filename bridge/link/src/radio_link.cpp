@@ -47,7 +47,10 @@ RadioAck RadioLink::ExchangeTimed(const std::uint8_t* frame, std::size_t n) {
   latency_sum_s_ += last_latency_s_;
   ++exchanges_;
   ++counters_.attempts;
-  if (!ack.transfer_ok) last_error_ = radio_->last_error();
+  if (!ack.transfer_ok) {
+    last_error_ = radio_->last_error();
+    NoteAck(false);  // an unplugged dongle is a peer gone too
+  }
   return ack;
 }
 
@@ -72,6 +75,8 @@ RadioLink::Readiness RadioLink::EnsureSafelink() {
         std::equal(kSafelinkEnable.begin(), kSafelinkEnable.end(), ack.payload.begin())) {
       // The nrf firmware resets its counters on the request (esb.c): it takes
       // an uplink whose bit 3 is 0 next and answers a bit-2 of 0 with new data.
+      // (cflib starts down at 1: its first ack is the echo resent, a null
+      // packet it ignores; 0 gets new data one exchange sooner.)
       safelink_ = Safelink::kOn;
       up_ = 0;
       down_ = 0;

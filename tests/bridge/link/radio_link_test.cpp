@@ -301,6 +301,16 @@ TEST(RadioLink, UsbFailureIsAnErrorWithAReason) {
   EXPECT_EQ(link.Receive(&got, 0), LinkOutcome::kError);
 }
 
+TEST(RadioLink, FailedTransfersCountTowardsLoss) {
+  Rig rig;  // an unplugged dongle: every bulk IN fails
+  RadioLinkParams p = Plain();
+  p.lost_after_unacked = 3;
+  RadioLink link(rig.radio, Uri("radio://0/80/2M"), p);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(link.Send(P({0x7C, 0x00})), LinkOutcome::kError);
+  EXPECT_TRUE(link.lost());
+  EXPECT_EQ(link.counters().attempts, 3u);  // a failed transfer is not retried
+}
+
 TEST(RadioLink, QueueKeepsTheNewestWhenNobodyReads) {
   Rig rig;
   rig.log->script = {{0x01, 0x00, 0x01}, {0x01, 0x00, 0x02}, {0x01, 0x00, 0x03}};

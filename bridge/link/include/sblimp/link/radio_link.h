@@ -32,7 +32,8 @@
 ///   channels) are never returned. Delivered packets have their link bits
 ///   cleared: the sequence bit belongs to the link, not to the packet.
 /// - lost(): latches after lost_after_unacked (100) unacked transmissions in
-///   a row; the connection layer then opens a new link.
+///   a row (a failed USB transfer counts as unacked); the connection layer
+///   then opens a new link.
 /// - Counters (LinkCounters): packets_sent counts Send() calls (failed ones
 ///   too; send_failures is the failed subset); attempts counts every
 ///   transmission: first tries, resends, polls and safelink handshakes;
