@@ -251,6 +251,11 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
                                      std::chrono::duration<double>(o.wait_readers_s));
     while (!topics->AllMatched() && Clock::now() < give_up && !stop.load())
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!topics->AllMatched() && !stop.load())
+      std::fprintf(stderr,
+                   "sblimp-mocap run: warning: not every vehicle has a reader after --wait-readers "
+                   "%g s; starting anyway\n",
+                   o.wait_readers_s);
   }
 
   Summary summary;
@@ -290,7 +295,7 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
   LiveCounters live;
   std::vector<std::uint8_t> buffer(natnet::kMaxDatagramBytes + 1);
   bool have_server_info = false;
-  auto last_command = Clock::time_point::min();
+  auto last_command = Clock::now();
   if (receiver->has_command_socket()) {
     receiver->SendConnect();
     last_command = Clock::now();
@@ -338,6 +343,12 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
                        natnet::FormatVersion(*version).c_str());
         if (natnet::LayoutFor(server.natnet_version) != natnet::FrameLayout::kUnsupported)
           version = server.natnet_version;
+        else
+          std::fprintf(stderr,
+                       "sblimp-mocap run: warning: server streams NatNet %s, which natnet.md "
+                       "does not describe; its frames are %s\n",
+                       natnet::FormatVersion(server.natnet_version).c_str(),
+                       version ? "decoded with --natnet-version" : "not decoded");
         if (server.clock_frequency_hz > 0)
           router->set_clock_frequency_hz(server.clock_frequency_hz);
         have_server_info = true;

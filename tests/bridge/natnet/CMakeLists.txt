@@ -1,6 +1,7 @@
 # Tests of bridge/natnet: one executable per unit, each linking only
-# sblimp::natnet; the sblimp-mocap CLI (JSON and exit codes); and, with
-# clang, a libFuzzer target over every decoder entry point.
+# sblimp::natnet (or sblimp::natnet_udp for the sockets); the sblimp-mocap
+# CLI (decode's JSON and exit codes, run's exit codes); run over DDS; and,
+# with clang, a libFuzzer target over every decoder entry point.
 #
 # frames/*.hex are datagrams written by hand from natnet.md, one byte per
 # annotated field: the unit tests load them, the CLI tests feed them to
@@ -21,7 +22,7 @@ sblimp_add_gtest(NAME natnet_receiver_test SOURCES receiver_test.cpp LIBS sblimp
 # The binary against in-process readers in each vehicle partition: a replay
 # CSV, and datagrams sent to it on 127.0.0.1. Label "dds" (not unit: the
 # ASan run skips it), one at a time (processes and timing). DDS domains
-# 230..231.
+# 230..232 (232 is Cyclone's largest).
 if(SBLIMP_WITH_DDS)
   sblimp_add_gtest(NAME natnet_mocap_run_test SOURCES mocap_run_test.cpp
     LIBS sblimp::idl LABELS "dds" DDS_DOMAIN 230)

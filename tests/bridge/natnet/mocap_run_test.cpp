@@ -4,7 +4,7 @@
 // and nothing for a simulated vehicle; SIGTERM ends it with a summary.
 // Swarm: tests/bridge/natnet/swarms/two_real_one_sim.yaml (vehicle 1 =
 // rigid body 5, vehicle 2 = rigid body 2, vehicle 3 simulated).
-// DDS domains 230.. (SBLIMP_TEST_DOMAIN plus the case's offset).
+// DDS domains 230..232 (SBLIMP_TEST_DOMAIN plus the case's offset).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -38,7 +38,8 @@ using namespace std::chrono_literals;
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kReplayOffset = 0, kLiveOffset = 1 };
+// 230 + 2 = 232 is Cyclone's largest domain id.
+enum Offset : int { kReplayOffset = 0, kLiveOffset = 1, kServerOffset = 2 };
 
 const std::string kSwarm = std::string(SBLIMP_NATNET_SWARMS_DIR) + "/two_real_one_sim.yaml";
 
@@ -348,6 +349,81 @@ TEST(MocapRun, LiveUnicastFramesThenSigterm) {
   EXPECT_NE(out.find("rejects: 1 (non-finite 1"), std::string::npos) << out;
   EXPECT_NE(out.find("latency p50 6.500 ms, p99 6.500 ms"), std::string::npos) << out;
   EXPECT_NE(out.find("undecodable frames 1"), std::string::npos) << out;
+}
+
+TEST(MocapRun, AsksTheServerForItsVersionAndClock) {
+  const dds_domainid_t domain = TestDomain(kServerOffset);
+  // The test plays Motive: a command socket on 127.0.0.1.
+  const int server = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(server, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  socklen_t len = sizeof addr;
+  getsockname(server, reinterpret_cast<sockaddr*>(&addr), &len);
+  timeval tv{20, 0};
+  setsockopt(server, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+
+  Readers readers(domain);
+  // No --natnet-version: the frames' layout comes from NAT_SERVERINFO.
+  MocapProcess mocap({"--swarm", kSwarm, "--unicast", "--local-ip", "127.0.0.1", "--data-port",
+                      std::to_string(FreeUdpPort()), "--server", "127.0.0.1", "--command-port",
+                      std::to_string(ntohs(addr.sin_port)), "--up-axis", "z", "--mode",
+                      "lockstep", "--domain", std::to_string(domain), "--wait-readers", "20"},
+                     std::string(SBLIMP_NATNET_WORK_DIR) + "/server_run.out");
+  ASSERT_TRUE(mocap.spawned());
+
+  // NAT_CONNECT ("Ping") from its command socket.
+  std::uint8_t connect[64] = {};
+  sockaddr_in client{};
+  socklen_t client_len = sizeof client;
+  const ssize_t n = recvfrom(server, connect, sizeof connect, 0,
+                             reinterpret_cast<sockaddr*>(&client), &client_len);
+  ASSERT_EQ(n, 9);
+  EXPECT_EQ(connect[0], 0);  // NAT_CONNECT
+  EXPECT_EQ(connect[4], 'P');
+
+  // SERVERINFO (NatNet 4.1, 10 MHz clock), then frames, in order on the
+  // one socket: a unicast server may send frames to the command socket.
+  natnet::testing::WireServerInfo info;
+  info.clock_hz = 10'000'000;
+  info.multicast = 0;
+  const std::vector<std::uint8_t> reply = natnet::testing::WriteServerInfo(info);
+  sendto(server, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&client), client_len);
+  constexpr int kFrames = 5;
+  for (int i = 0; i < kFrames; ++i) {
+    natnet::testing::WireFrame f;
+    f.frame_number = i;
+    f.timestamp_s = 1.0 + 0.005 * i;
+    f.mid_exposure = 1000;
+    f.data_received = 5000;
+    f.transmit = 7500;  // 6500 ticks at 10 MHz: 0.65 ms
+    natnet::testing::WireRigidBody b5;
+    b5.id = 5;
+    natnet::testing::WireRigidBody b2;
+    b2.id = 2;
+    f.rigid_bodies = {b5, b2};
+    const auto w = natnet::testing::WriteFrame(f, true);
+    sendto(server, w.bytes.data(), w.bytes.size(), 0, reinterpret_cast<sockaddr*>(&client),
+           client_len);
+  }
+  ASSERT_TRUE(WaitUntil([&] {
+    readers.Drain();
+    return readers.v1.tick_copies.size() >= kFrames && readers.v2.tick_copies.size() >= kFrames;
+  })) << "v1 " << readers.v1.tick_copies.size() << " v2 " << readers.v2.tick_copies.size();
+  mocap.Terminate();
+  ASSERT_EQ(mocap.Wait(20s), 0) << mocap.Stdout();
+  close(server);
+  readers.Drain();
+
+  ExpectPoseThenTick(readers.v1, kFrames, 8'333'333, 5'000'000);
+  ExpectPoseThenTick(readers.v2, kFrames, 8'333'333, 5'000'000);
+  for (const sblimp_MocapPose& p : readers.v1.poses)
+    EXPECT_EQ(p.header.stamp_ns - p.capture_ns, 650'000);
+  const std::string out = mocap.Stdout();
+  EXPECT_NE(out.find("latency p50 0.650 ms"), std::string::npos) << out;
+  EXPECT_NE(out.find("server info 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("frames before the version was known 0"), std::string::npos) << out;
 }
 
 }  // namespace
