@@ -489,6 +489,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     VehicleRunSummary v = m.vehicles[i].summary;
     v.contacts = sim.counters(i).contacts;
     v.ready_at_end = m.vehicles[i].ready;
+    if (m.vehicles[i].firmware) v.firmware_stage = m.vehicles[i].firmware->stage();
     v.watchdog = physics::ToString(sim.outputs(i).watchdog);
     r.vehicles.push_back(v);
   }
@@ -512,11 +513,13 @@ std::string SimRunSummary::Text() const {
   o << line;
   o << "  vehicle  contacts  commands  missed  late  rejected  ready  watchdog\n";
   for (const VehicleRunSummary& v : vehicles) {
-    std::snprintf(line, sizeof line, "  %7u  %8lld  %8lld  %6lld  %4lld  %8lld  %5s  %s%s\n",
+    const std::string firmware =
+        v.onboard_firmware ? " (virtual Crazyflie: " + v.firmware_stage + ")" : "";
+    std::snprintf(line, sizeof line, "  %7u  %8lld  %8lld  %6lld  %4lld  %8lld  %5s  %s%s%s\n",
                   v.id, static_cast<long long>(v.contacts), static_cast<long long>(v.commands),
                   static_cast<long long>(v.missed_ticks), static_cast<long long>(v.late_commands),
                   static_cast<long long>(v.rejected_commands), v.ready_at_end ? "yes" : "no",
-                  v.watchdog.c_str(), v.late_join ? " (joined late)" : "");
+                  v.watchdog.c_str(), v.late_join ? " (joined late)" : "", firmware.c_str());
     o << line;
   }
   return o.str();
@@ -544,7 +547,9 @@ std::string SimRunSummary::Json() const {
       << ", \"rejected_commands\": " << v.rejected_commands
       << ", \"ready_at_end\": " << (v.ready_at_end ? "true" : "false")
       << ", \"late_join\": " << (v.late_join ? "true" : "false") << ", \"watchdog\": \""
-      << v.watchdog << "\"}";
+      << v.watchdog << "\"";
+    if (v.onboard_firmware) o << ", \"firmware_stage\": \"" << v.firmware_stage << "\"";
+    o << "}";
   }
   o << "\n  ]\n}\n";
   return o.str();

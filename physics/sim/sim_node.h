@@ -81,6 +81,7 @@ struct VehicleRunSummary {
   bool late_join = false;             ///< lockstep: ready after tick 0, or a new agent process (restart)
   std::string watchdog;               ///< the firmware watchdog's stage at the end
   bool onboard_firmware = false;      ///< flown by a virtual Crazyflie in the sim process
+  std::string firmware_stage;         ///< its commander stage at the end ("" when none)
 };
 
 struct SimRunSummary {
@@ -125,6 +126,8 @@ class OnboardFirmware {
   virtual void OnImu(const physics::ImuSample& sample) = 0;
   /// Runs the firmware at sim time now_ns; its rotor thrusts (N) and armed flag.
   virtual void Step(std::int64_t now_ns, Eigen::Vector4d* thrust_N, bool* armed) = 0;
+  /// The firmware's commander stage ("flying", "locked", ...), for the summary.
+  virtual std::string stage() const = 0;
 };
 
 class SimNode {

@@ -24,6 +24,11 @@ class VirtualCrazyflieFirmware final : public OnboardFirmware {
     *thrust_N = a.thrust_N;
     *armed = a.armed;
   }
+  std::string stage() const override {
+    std::string name;
+    server_.With([&](const virtual_cf::VirtualCrazyflie& v) { name = virtual_cf::ToString(v.stage()); });
+    return name;
+  }
 
  private:
   virtual_cf::VirtualCrazyflieServer server_;

@@ -1,0 +1,24 @@
+# Tests of sblimp-bridge: the topic seam (unit), and software in the loop:
+# one blimp flown agent -> DDS -> bridge -> UDP -> virtual Crazyflie ->
+# world and back, in real time, through sblimp-launch (label "scenario",
+# DDS domains 150..159, one at a time).
+if(NOT SBLIMP_WITH_DDS)
+  return()
+endif()
+sblimp_add_gtest(NAME bridge_node_topics_test SOURCES bridge_topics_test.cpp
+  LIBS sblimp::bridge_node sblimp::crtp_text)
+
+sblimp_add_gtest(NAME bridge_sil_test SOURCES sil_test.cpp
+  LIBS sblimp_report sblimp_record LABELS "scenario;dds" DDS_DOMAIN 150)
+target_compile_definitions(bridge_sil_test PRIVATE
+  SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
+  SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>"
+  SBLIMP_SIL_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  SBLIMP_SIL_WORK="${CMAKE_CURRENT_BINARY_DIR}/runs")
+add_dependencies(bridge_sil_test sblimp-launch sblimp-cmd)
+set(serial "${CMAKE_CURRENT_BINARY_DIR}/bridge_sil_serial.cmake")
+file(WRITE ${serial}
+  "if(bridge_sil_test_TESTS)\n"
+  "  set_tests_properties(\${bridge_sil_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)\n"
+  "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${serial})
