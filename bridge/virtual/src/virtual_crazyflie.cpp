@@ -537,6 +537,10 @@ void VirtualCrazyflie::OnLogControl(const crtp::Packet& p, const crtp::Message& 
 
 void VirtualCrazyflie::CollectDue(std::int64_t now_ns, Replies* out) {
   Boot(now_ns);
+  // Most ticks nothing is due: skip the estimate then.
+  bool any_due = false;
+  for (const auto& b : blocks_) any_due = any_due || (b.used && b.started && b.next_due_ns <= now_ns);
+  if (!any_due) return;
   core::EstimatorOutput est;
   const bool est_ok = static_cast<bool>(estimator_.Estimate(now_ns, &est));
   std::size_t toc_n = 0;

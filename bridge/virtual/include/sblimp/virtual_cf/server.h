@@ -26,6 +26,15 @@
 ///   wall-clock rate.
 /// - The destructor stops and joins the thread and closes the socket.
 ///   Not copyable, not movable.
+///
+/// Use from a simulator (one server per vehicle, ports 19850 + i as
+/// CrazySim numbers them; the bridge opens udp://127.0.0.1:19850+i):
+///   VirtualCrazyflieServer cf({"127.0.0.1", 19850}, params);
+///   if (!cf.ok()) throw std::runtime_error(cf.error());
+///   every tick at sim time t_ns:
+///     cf.OnImu(gyro_B_radps, accel_B_mps2, t_ns);
+///     const Actuation a = cf.Step(t_ns);
+///     apply a.thrust_N to the vehicle's rotors (zero when !a.armed).
 
 #include <Eigen/Core>
 #include <atomic>
