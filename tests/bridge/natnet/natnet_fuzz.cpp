@@ -4,12 +4,16 @@
 // ASan/UBSan catch any out-of-bounds read; the checks below catch results
 // that contradict the decoder's contract.
 //
+// Every decoded frame also goes through a MocapRouter (rigid bodies 1-4),
+// whose published poses must be finite and unit, and its stamps increasing.
+//
 // The first byte picks the mode (byte % 6), the rest is the input:
 //   0: datagram decoded as NatNet 3.0     1: datagram decoded as NatNet 4.1
 //   2: NAT_SERVERINFO datagram            3: hex text, then modes 0-2 on its bytes
 //   4: replay CSV                         5: version / up-axis text
 // Seeds (tests/bridge/natnet/CMakeLists.txt): the hand-written frames as
 // mode-3 hex text, a mode-4 CSV.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -21,6 +25,7 @@
 #include "sblimp/natnet/hex.h"
 #include "sblimp/natnet/json.h"
 #include "sblimp/natnet/replay.h"
+#include "sblimp/natnet/router.h"
 
 namespace natnet = sblimp::natnet;
 
@@ -31,6 +36,29 @@ void Check(bool ok) {
 }
 
 natnet::Frame g_frame;  // ~10 KiB, reused: the fuzzer is single-threaded
+
+natnet::MocapRouter& Router() {
+  static natnet::MocapRouter router({{1, 1}, {2, 2}, {3, 3}, {4, 4}}, [] {
+    natnet::RouterOptions o;
+    o.clock_frequency_hz = 1000;  // so the frames' ticks are measured
+    return o;
+  }());
+  return router;
+}
+
+void RouteFrame() {
+  static std::int64_t receipt_ns = 0;
+  const natnet::RoutedFrame& r = Router().Route(g_frame, receipt_ns += 1000);
+  Check(r.stamp_ns >= receipt_ns);
+  Check(r.latency_ns >= 0 && r.latency_ns <= Router().options().max_latency_ns);
+  Check(r.capture_ns == r.stamp_ns - r.latency_ns);
+  Check(r.period_ns > 0);
+  for (const natnet::VehicleSlot& slot : r.slots) {
+    if (!slot.present) continue;
+    Check(slot.p_W_m.allFinite() && slot.q_WB.coeffs().allFinite());
+    Check(std::abs(slot.q_WB.squaredNorm() - 1.0) <= 2e-3);
+  }
+}
 
 void DecodeAsFrame(const std::uint8_t* data, std::size_t size, natnet::Version v) {
   const natnet::DecodeStatus s = natnet::DecodeFrame(data, size, v, &g_frame);
@@ -47,6 +75,7 @@ void DecodeAsFrame(const std::uint8_t* data, std::size_t size, natnet::Version v
     Check(b.tracking_valid == ((b.params & 1u) != 0));
     (void)natnet::ToWorld(natnet::UpAxis::kY, b);
   }
+  RouteFrame();
   natnet::FrameJsonOptions o;
   o.version = v;
   o.world_up = natnet::UpAxis::kY;
@@ -97,6 +126,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         while (replay.Next(&g_frame)) {
           Check(g_frame.rigid_body_count <= natnet::kMaxRigidBodies);
           (void)natnet::FormatFrameJson(g_frame, natnet::FrameJsonOptions());
+          RouteFrame();
         }
       } else {
         (void)natnet::Describe(error);
