@@ -14,8 +14,9 @@
 namespace sblimp::virtual_cf {
 
 VirtualCrazyflieServer::VirtualCrazyflieServer(const link::UdpUri& bind,
-                                               const VirtualCrazyflieParams& params)
-    : vehicle_(params), host_(bind.host) {
+                                               const VirtualCrazyflieParams& params,
+                                               bool answer_null_packets)
+    : vehicle_(params), answer_null_packets_(answer_null_packets), host_(bind.host) {
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
@@ -123,6 +124,11 @@ void VirtualCrazyflieServer::ReceiveLoop() {
     peer_port_ = from.sin_port;
     Replies replies;
     vehicle_.HandlePacket(packet.value(), now_ns_, &replies);
+    if (replies.empty() && answer_null_packets_ && packet->is_null()) {
+      // The radio's empty ack: header F3, link bits 0 (the codec encodes
+      // nulls as cflib sends them, FF).
+      (void)replies.push_back(crtp::Packet(0xF3));
+    }
     SendAll(replies);
   }
 }

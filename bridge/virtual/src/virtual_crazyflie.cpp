@@ -282,6 +282,12 @@ void VirtualCrazyflie::Execute(const crtp::Packet& p, std::int64_t now_ns, Repli
       OnLogControl(p, crtp::Message{crtp::NullPacket{}}, now_ns, out);
       return;
     }
+    // The Crazyflie ignores every null packet, whatever rides on it (e.g.
+    // radio side channels the codec does not know).
+    if (p.is_null()) {
+      ++counters_.by_kind[VariantIndex<crtp::NullPacket, crtp::Message>::value];
+      return;
+    }
     Reject(decoded.error());
     return;
   }

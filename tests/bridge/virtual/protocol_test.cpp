@@ -100,6 +100,12 @@ TEST(VirtualCrazyflieProtocol, NullPacketsAreCountedAndIgnored) {
   cf.HandlePacket(Up(crtp::NullPacket{}), 0, &out);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(cf.counters().count<crtp::NullPacket>(), 1u);
+  // Whatever rides on a null packet, the Crazyflie ignores it.
+  crtp::Packet side(0xFF);
+  for (std::uint8_t b : {std::uint8_t{1}, std::uint8_t{1}, std::uint8_t{1}}) (void)side.push_back(b);
+  cf.HandlePacket(side, 0, &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(cf.counters().count<crtp::NullPacket>(), 2u);
   EXPECT_EQ(cf.counters().rejected, 0u);
 }
 

@@ -96,6 +96,21 @@ TEST(VirtualCrazyflieServer, BadDatagramsAreCounted) {
   EXPECT_EQ(server.counters().unknown_port, 1u);
 }
 
+TEST(VirtualCrazyflieServer, NullProbeIsAnsweredOnlyWhenAsked) {
+  VirtualCrazyflieServer quiet(Loopback(0));
+  VirtualCrazyflieServer scannable(Loopback(0), VirtualCrazyflieParams{}, true);
+  ASSERT_TRUE(quiet.ok() && scannable.ok());
+  link::UdpTransport a(Loopback(quiet.port())), b(Loopback(scannable.port()));
+  ASSERT_EQ(a.Send(Up(crtp::NullPacket{})), link::LinkOutcome::kOk);
+  ASSERT_EQ(b.Send(Up(crtp::NullPacket{})), link::LinkOutcome::kOk);
+  crtp::Packet reply;
+  ASSERT_EQ(b.Receive(&reply, 2000), link::LinkOutcome::kOk);
+  EXPECT_EQ(reply.header(), 0xF3);
+  EXPECT_TRUE(reply.empty());
+  EXPECT_EQ(a.Receive(&reply, 100), link::LinkOutcome::kTimeout);
+  EXPECT_EQ(quiet.counters().count<crtp::NullPacket>(), 1u);
+}
+
 TEST(VirtualCrazyflieServer, BindFailureIsAClearError) {
   VirtualCrazyflieServer first(Loopback(0));
   ASSERT_TRUE(first.ok()) << first.error();

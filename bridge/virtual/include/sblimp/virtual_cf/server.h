@@ -15,7 +15,10 @@
 /// - Receive thread: each datagram -> VirtualCrazyflie::HandlePacket, and
 ///   its answers are sent at once to the datagram's source. A datagram that
 ///   is no CRTP packet (empty, longer than 31 bytes) is counted
-///   (bad_datagrams) and dropped.
+///   (bad_datagrams) and dropped. With answer_null_packets, a null packet
+///   that gets no other answer is answered with the empty ack `F3` a radio
+///   Crazyflie sends (cflib's udp scan probes with `FF` and waits for any
+///   packet); off by default, since a CrtpLink client never expects nulls.
 /// - World-facing calls, from the simulator's thread every control tick:
 ///   OnImu(gyro_B_radps, accel_B_mps2, t_ns) and Step(now_ns), which runs one
 ///   firmware step and sends the log data due at now_ns. Everything shares
@@ -59,7 +62,8 @@ struct ServerCounters {
 class VirtualCrazyflieServer {
  public:
   /// Throws std::invalid_argument for invalid params (as VirtualCrazyflie).
-  VirtualCrazyflieServer(const link::UdpUri& bind, const VirtualCrazyflieParams& params = {});
+  VirtualCrazyflieServer(const link::UdpUri& bind, const VirtualCrazyflieParams& params = {},
+                         bool answer_null_packets = false);
   ~VirtualCrazyflieServer();
   VirtualCrazyflieServer(const VirtualCrazyflieServer&) = delete;
   VirtualCrazyflieServer& operator=(const VirtualCrazyflieServer&) = delete;
@@ -88,6 +92,7 @@ class VirtualCrazyflieServer {
   mutable std::mutex mu_;
   VirtualCrazyflie vehicle_;
   std::int64_t now_ns_ = 0;  // latest sim time seen
+  bool answer_null_packets_ = false;
   ServerCounters counters_;
   bool has_peer_ = false;
   std::uint32_t peer_addr_ = 0;  // network order

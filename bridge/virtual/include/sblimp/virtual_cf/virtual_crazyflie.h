@@ -17,7 +17,7 @@
 ///                default 12; lower versions make the firmware's choices:
 ///                at <= 8 generic commander types 8/9/10 are unknown, below
 ///                12 the supervisor port 9 is unknown).
-///     link       null packets are counted and ignored; `FF 05 e` turns
+///     link       null packets (any payload) are counted and ignored; `FF 05 e` turns
 ///                safelink on/off and is echoed verbatim (nrf esb.c). With
 ///                safelink on, both sequence bits start at 1 (esb.c) and
 ///                a packet whose up bit (0x08) equals the last accepted one
