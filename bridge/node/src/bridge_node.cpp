@@ -73,6 +73,8 @@ void BridgeOptions::Validate() const {
     throw std::invalid_argument("setpoint_valid_ms: must be in [setpoint_resend_ms, 450]");
   if (status_period_ms < 10 || status_period_ms > 10000)
     throw std::invalid_argument("status_period_ms: must be in [10, 10000]");
+  if (idle_stop_every_ms < 10000 || idle_stop_every_ms > 240000)
+    throw std::invalid_argument("idle_stop_every_ms: must be in [10000, 240000]");
   if (latency_samples < 1) throw std::invalid_argument("latency_samples: must be >= 1");
   std::map<std::uint16_t, int> seen;
   for (const BridgeVehicle& v : vehicles)
@@ -176,6 +178,7 @@ struct VehicleRoute {
   bool estopped = false;
   std::int64_t last_estop_ns = 0;
   std::int64_t next_status_ns = 0;
+  std::int64_t last_setpoint_ns = 0;  // anything through SendSetpoint, steady
   BridgeVehicleSummary summary;
   std::vector<std::int64_t> latency_ns;
   std::size_t latency_next = 0;
@@ -303,7 +306,6 @@ struct BridgeNode::Impl {
   // One pass over a vehicle: drive its connection, then forward what DDS
   // brought.
   void Serve(VehicleRoute& r, std::int64_t now_ns) {
-    r.conn->Poll(now_ns);
     Mailbox box;
     {
       std::lock_guard<std::mutex> lock(r.mutex);
@@ -329,6 +331,12 @@ struct BridgeNode::Impl {
       const bool new_setpoint = box.velocity || box.full_state;
       if (new_setpoint && connected) ForwardSetpoint(r, box, now_ns);
     }
+    if (connected && !estop && r.last_setpoint_ns == 0) r.last_setpoint_ns = now_ns;
+    if (connected && !estop &&
+        now_ns - r.last_setpoint_ns >= static_cast<std::int64_t>(options.idle_stop_every_ms) * 1'000'000) {
+      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, 0)) ++r.summary.idle_stops;
+      r.last_setpoint_ns = now_ns;
+    }
     if (box.pose && connected) {
       const bool packed = r.spec.hardware.mocap == config::HardwareLink::MocapRoute::kPacked;
       const std::optional<crtp::Message> m =
@@ -336,6 +344,9 @@ struct BridgeNode::Impl {
       if (!m) ++r.summary.poses_untracked;
       else if (r.conn->SendNow(*m)) ++r.summary.poses_forwarded;
     }
+    // The link's own work after the forwarding, so a new setpoint never
+    // waits behind a downlink drain.
+    r.conn->Poll(now_ns);
     if (now_ns >= r.next_status_ns) {
       r.next_status_ns = now_ns + static_cast<std::int64_t>(options.status_period_ms) * 1'000'000;
       connection::Status s = r.conn->status();
@@ -351,6 +362,7 @@ struct BridgeNode::Impl {
     const std::int64_t valid_ns = static_cast<std::int64_t>(options.setpoint_valid_ms) * 1'000'000;
     // The agent is alive (it wrote a setpoint); what it wants depends on
     // its supervisor: motors off unless it flies.
+    r.last_setpoint_ns = now_ns;
     if (r.intent && *r.intent != AgentIntent::kFly) {
       if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.stops;
       return;
@@ -514,7 +526,7 @@ std::string BridgeRunSummary::Json() const {
       << ", \"connects\": " << v.connects << ", \"reconnects\": " << v.reconnects
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
-      << ", \"emergency_stops\": " << v.emergency_stops
+      << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops
       << ", \"poses_forwarded\": " << v.poses_forwarded
       << ", \"poses_untracked\": " << v.poses_untracked << ", \"imu\": " << v.imu
       << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries

@@ -8,6 +8,10 @@ endif()
 sblimp_add_gtest(NAME bridge_node_topics_test SOURCES bridge_topics_test.cpp
   LIBS sblimp::bridge_node sblimp::crtp_text)
 
+# In one process against a virtual Crazyflie on loopback (DDS 155..159).
+sblimp_add_gtest(NAME bridge_node_test SOURCES bridge_node_test.cpp
+  LIBS sblimp::bridge_node sblimp::virtual_cf LABELS dds DDS_DOMAIN 155)
+
 sblimp_add_gtest(NAME bridge_sil_test SOURCES sil_test.cpp
   LIBS sblimp_report sblimp_record LABELS "scenario;dds" DDS_DOMAIN 150)
 target_compile_definitions(bridge_sil_test PRIVATE

@@ -51,16 +51,30 @@ struct BridgeVehicle {
   config::HardwareLink hardware;
 };
 
+/// ConnectionOptions with receive_wait_ms = 0 (the bridge's default).
+inline connection::ConnectionOptions NonBlockingConnection() {
+  connection::ConnectionOptions o;
+  o.receive_wait_ms = 0;
+  return o;
+}
+
 struct BridgeOptions {
   std::vector<BridgeVehicle> vehicles;
   /// Shared by every vehicle; each vehicle's `hardware.controller` replaces
-  /// `controller`.
-  connection::ConnectionOptions connection;
+  /// `controller`. receive_wait_ms defaults to 0 here: the link thread
+  /// sleeps on its mailbox instead, so a setpoint is forwarded at once.
+  connection::ConnectionOptions connection = NonBlockingConnection();
   /// [ms] how long the newest setpoint is re-sent without a newer one, in
   /// [connection.setpoint_resend_ms, 450] (under the firmware's 500 ms).
   int setpoint_valid_ms = 300;
   /// [ms] LinkStatus period, [10, 10000].
   int status_period_ms = 100;
+  /// [ms] with no setpoint sent for this long, one Stop goes up, [10000,
+  /// 240000]. The firmware powers off after 5 minutes without a setpoint
+  /// (pm_stm32f4.c counts only setpoints, not null packets); a Stop keeps
+  /// an idle blimp alive with its motors off. Long after the agent is gone,
+  /// so the firmware's own 500 ms / 2 s watchdog has acted first.
+  int idle_stop_every_ms = 60000;
   /// Samples the setpoint latency histogram keeps (the newest), >= 1.
   std::size_t latency_samples = 1 << 16;
   /// Throws std::invalid_argument naming the bad field.
@@ -82,6 +96,7 @@ struct BridgeVehicleSummary {
   std::uint64_t setpoints_forwarded = 0;  ///< agent setpoints sent up
   std::uint64_t setpoints_rejected = 0;   ///< non-finite or not encodable
   std::uint64_t stops = 0, emergency_stops = 0;
+  std::uint64_t idle_stops = 0;  ///< Stops sent to hold off the firmware's idle power-off
   std::uint64_t poses_forwarded = 0, poses_untracked = 0;
   std::uint64_t imu = 0, estimates = 0, batteries = 0;
   std::uint64_t decode_errors = 0;

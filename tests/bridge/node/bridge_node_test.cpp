@@ -1,0 +1,197 @@
+// BridgeNode in one process against a VirtualCrazyflieServer on loopback:
+// what each topic sample makes the firmware do. Each case has its own DDS
+// domain (SBLIMP_TEST_DOMAIN + offset) and its own UDP port (0: free).
+#include "sblimp/bridge/bridge_node.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <thread>
+
+#include "sblimp/virtual_cf/server.h"
+
+namespace sblimp::bridge {
+namespace {
+
+using namespace std::chrono_literals;
+
+int Domain(int offset) {
+  const char* base = std::getenv("SBLIMP_TEST_DOMAIN");
+  return (base != nullptr ? std::atoi(base) : 155) + offset;
+}
+
+bool Eventually(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return done();
+}
+
+// One vehicle (id 1) behind the bridge, a virtual Crazyflie whose sim time
+// the test advances, and writers for what an agent and the operator send.
+struct Rig {
+  explicit Rig(int domain_offset)
+      : participant(static_cast<dds_domainid_t>(Domain(domain_offset))),
+        firmware(link::UdpUri{"127.0.0.1", 0}),
+        setpoint_topic(participant),
+        status_topic(participant),
+        estop_topic(participant),
+        vehicle_pub(participant, dds::VehiclePartition(1)),
+        swarm_pub(participant, dds::kSwarmPartition),
+        setpoints(vehicle_pub, setpoint_topic,
+                  dds::TopicQos<sblimp_VelocitySetpoint>(dds::RunMode::kRealtime)),
+        statuses(vehicle_pub, status_topic, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kRealtime)),
+        estops(swarm_pub, estop_topic, dds::TopicQos<sblimp_EmergencyStop>(dds::RunMode::kRealtime)) {
+    BridgeOptions o;
+    BridgeVehicle v;
+    v.id = 1;
+    v.uri = link::UdpUri{"127.0.0.1", firmware.port()};
+    o.vehicles = {v};
+    o.connection.toc_cache = false;
+    node = std::make_unique<BridgeNode>(participant, o);
+    runner = std::thread([this] { summary = node->Run(stop); });
+    clock = std::thread([this] {  // the firmware's world: 100 Hz steps in wall time
+      std::int64_t t = 0;
+      while (!stop.load()) {
+        firmware.Step(t += 10'000'000);
+        std::this_thread::sleep_for(10ms);
+      }
+    });
+  }
+  ~Rig() { Finish(); }
+  BridgeRunSummary Finish() {
+    if (runner.joinable()) {
+      stop.store(true);
+      runner.join();
+      clock.join();
+    }
+    return summary;
+  }
+  bool Connected() {
+    return Eventually([&] { return node->VehicleStatus(0).state == connection::State::kConnected; });
+  }
+  void Setpoint(double vx) {
+    sblimp_VelocitySetpoint s{};
+    s.vehicle_id = 1;
+    s.v_WB_W.x = vx;
+    setpoints.write(s);
+  }
+  void Supervisor(sblimp_SupervisorState state) {
+    sblimp_VehicleStatus s{};
+    s.vehicle_id = 1;
+    s.state = state;
+    statuses.write(s);
+  }
+  virtual_cf::Stage Stage() {
+    virtual_cf::Stage stage = virtual_cf::Stage::kIdle;
+    firmware.With([&](const virtual_cf::VirtualCrazyflie& v) { stage = v.stage(); });
+    return stage;
+  }
+
+  dds::Participant participant;
+  virtual_cf::VirtualCrazyflieServer firmware;
+  dds::Topic<sblimp_VelocitySetpoint> setpoint_topic;
+  dds::Topic<sblimp_VehicleStatus> status_topic;
+  dds::Topic<sblimp_EmergencyStop> estop_topic;
+  dds::Publisher vehicle_pub, swarm_pub;
+  dds::Writer<sblimp_VelocitySetpoint> setpoints;
+  dds::Writer<sblimp_VehicleStatus> statuses;
+  dds::Writer<sblimp_EmergencyStop> estops;
+  std::unique_ptr<BridgeNode> node;
+  std::atomic<bool> stop{false};
+  BridgeRunSummary summary;
+  std::thread runner, clock;
+};
+
+TEST(BridgeNode, ForwardsSetpointsAndRefusesNonFiniteOnes) {
+  Rig rig(0);
+  ASSERT_TRUE(rig.firmware.ok()) << rig.firmware.error();
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);  // discovery of the test's writers
+  for (int i = 0; i < 20; ++i) {
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kFlying; }));
+  rig.Setpoint(NAN);
+  std::this_thread::sleep_for(50ms);
+  const BridgeRunSummary s = rig.Finish();
+  ASSERT_EQ(s.vehicles.size(), 1u);
+  EXPECT_GE(s.vehicles[0].setpoints_forwarded, 15u);
+  EXPECT_EQ(s.vehicles[0].setpoints_rejected, 1u);
+  EXPECT_EQ(s.vehicles[0].protocol_version, 12);
+  EXPECT_GT(s.vehicles[0].imu, 0u) << "no IMU log records came back";
+  EXPECT_GT(s.latency_count, 0u);
+}
+
+TEST(BridgeNode, AnIdleAgentGetsStopNotItsSetpoints) {
+  Rig rig(1);
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);
+  rig.Supervisor(sblimp_SUPERVISOR_STATE_IDLE);
+  std::this_thread::sleep_for(50ms);
+  for (int i = 0; i < 10; ++i) {
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kStopped; }));
+  rig.Supervisor(sblimp_SUPERVISOR_STATE_FLYING);
+  std::this_thread::sleep_for(50ms);
+  for (int i = 0; i < 10; ++i) {
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kFlying; }));
+  const BridgeRunSummary s = rig.Finish();
+  EXPECT_GE(s.vehicles[0].stops, 5u);
+}
+
+TEST(BridgeNode, SwarmEmergencyStopLatchesTheFirmware) {
+  Rig rig(2);
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);
+  rig.Setpoint(0.05);
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kFlying; }));
+  sblimp_EmergencyStop e{};
+  e.engaged = true;
+  rig.estops.write(e);
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kEmergencyStop; }));
+  for (int i = 0; i < 10; ++i) {  // setpoints are not forwarded while engaged
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(rig.Stage(), virtual_cf::Stage::kEmergencyStop);
+  const BridgeRunSummary s = rig.Finish();
+  EXPECT_GE(s.vehicles[0].emergency_stops, 1u);
+  EXPECT_LE(s.vehicles[0].setpoints_forwarded, 1u);
+}
+
+TEST(BridgeNode, HardwareVehiclesComeFromTheSwarmFile) {
+  const config::SwarmConfig swarm = config::ParseSwarmConfig(
+      "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\nvehicles:\n"
+      "  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n"
+      "  - {id: 2, start: {p_W_m: [0, 0, 1]}, hardware: {uri: radio://0/80/2M/E7E7E7E702}}\n"
+      "  - {id: 3, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19853, setpoint: full_state}}\n",
+      "s.yaml", "/d");
+  const auto all = HardwareVehicles(swarm, {});
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].id, 2);
+  EXPECT_TRUE(std::holds_alternative<link::RadioUri>(all[0].uri));
+  EXPECT_EQ(all[1].hardware.setpoint, config::HardwareLink::Setpoint::kFullState);
+  EXPECT_EQ(HardwareVehicles(swarm, {3}).size(), 1u);
+  EXPECT_THROW(HardwareVehicles(swarm, {1}), config::ConfigError);  // simulated, not hardware
+  EXPECT_THROW(HardwareVehicles(swarm, {9}), config::ConfigError);
+  BridgeOptions o;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);  // no vehicles
+  o.vehicles = all;
+  o.setpoint_valid_ms = 600;  // past the firmware's 500 ms watchdog
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sblimp::bridge
