@@ -54,6 +54,13 @@ int OpenUdp(const in_addr& addr, std::uint16_t port, bool reuse, int rcvbuf, con
 
 }  // namespace
 
+std::string FormatAddress(std::uint32_t ipv4, std::uint16_t port) {
+  sockaddr_in a{};
+  a.sin_addr.s_addr = htonl(ipv4);
+  a.sin_port = htons(port);
+  return Format(a);
+}
+
 void ReceiverOptions::Validate() const {
   in_addr a{};
   if (!ParseIpv4(local_ip, &a))
@@ -143,7 +150,8 @@ int UdpReceiver::Receive(int timeout_ms, std::uint8_t* buffer, std::size_t capac
     info->truncated = static_cast<std::size_t>(got) > capacity;
     info->size = info->truncated ? capacity : static_cast<std::size_t>(got);
     info->socket = i == 0 ? SocketKind::kData : SocketKind::kCommand;
-    info->from = Format(from);
+    info->from_ipv4 = ntohl(from.sin_addr.s_addr);
+    info->from_port = ntohs(from.sin_port);
     return 1;
   }
   return 0;

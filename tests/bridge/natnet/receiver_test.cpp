@@ -102,13 +102,45 @@ TEST(NatNetReceiver, UnicastFrameOnLoopbackDecodes) {
   EXPECT_EQ(info.size, w.bytes.size());
   EXPECT_EQ(info.socket, SocketKind::kData);
   EXPECT_FALSE(info.truncated);
-  EXPECT_EQ(info.from, "127.0.0.1:" + std::to_string(server.port()));
+  EXPECT_EQ(FormatAddress(info.from_ipv4, info.from_port),
+            "127.0.0.1:" + std::to_string(server.port()));
   auto frame = std::make_unique<Frame>();
   const DecodeStatus s = DecodeFrame(buf.data(), info.size, Version{3, 0, 0, 0}, frame.get());
   ASSERT_TRUE(s.ok()) << Describe(s);
   EXPECT_EQ(frame->frame_number, 5);
   ASSERT_EQ(frame->rigid_body_count, 1u);
   EXPECT_EQ(frame->rigid_bodies[0].p_M_m[0], 1.5f);
+}
+
+TEST(NatNetReceiver, JoinsTheMulticastGroupOnLoopback) {
+  ReceiverOptions o;
+  o.local_ip = "127.0.0.1";  // join on lo: no network needed
+  o.data_port = 0;
+  std::unique_ptr<UdpReceiver> receiver;
+  try {
+    receiver = std::make_unique<UdpReceiver>(o);
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "this host refuses a multicast join on lo: " << e.what();
+  }
+  EXPECT_TRUE(receiver->multicast());
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  in_addr lo{};
+  lo.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(setsockopt(fd, IPPROTO_IP, IP_MULTICAST_IF, &lo, sizeof lo), 0);
+  sockaddr_in group{};
+  group.sin_family = AF_INET;
+  inet_pton(AF_INET, kMulticastGroup, &group.sin_addr);
+  group.sin_port = htons(receiver->data_port());
+  const std::uint8_t datagram[] = {10, 0, 0, 0};
+  ASSERT_EQ(sendto(fd, datagram, sizeof datagram, 0, reinterpret_cast<sockaddr*>(&group),
+                   sizeof group),
+            4);
+  close(fd);
+  std::vector<std::uint8_t> buf(64);
+  DatagramInfo info;
+  ASSERT_EQ(ReceiveWithin(receiver.get(), &buf, &info), 1);
+  EXPECT_EQ(info.size, 4u);
+  EXPECT_EQ(buf[0], 10);
 }
 
 TEST(NatNetReceiver, ConnectsToTheServerAndGetsItsServerInfo) {

@@ -46,12 +46,17 @@ struct ReceiverOptions {
 /// Which socket a datagram came in on.
 enum class SocketKind : std::uint8_t { kData, kCommand };
 
+/// What Receive() got. Plain values, so receiving allocates nothing.
 struct DatagramInfo {
   std::size_t size = 0;  ///< bytes written to the buffer
   SocketKind socket = SocketKind::kData;
-  std::string from;        ///< sender "a.b.c.d:port"
-  bool truncated = false;  ///< larger than the buffer (MSG_TRUNC): the rest is lost
+  std::uint32_t from_ipv4 = 0;  ///< sender address, host byte order
+  std::uint16_t from_port = 0;  ///< sender port
+  bool truncated = false;       ///< larger than the buffer (MSG_TRUNC): the rest is lost
 };
+
+/// "a.b.c.d:port" (for logs).
+std::string FormatAddress(std::uint32_t ipv4, std::uint16_t port);
 
 class UdpReceiver {
  public:
