@@ -21,7 +21,14 @@ constexpr std::int64_t kCommandNs = 100 * kMs; // setpoints, 10 Hz
 
 class World {
  public:
-  World() : model_(core::VehicleParams{}) { x_.p_W_m = Eigen::Vector3d(0, 0, 1); }
+  explicit World(const core::VehicleParams& v = {}) : model_(v), cf_(Believing(v)) {
+    x_.p_W_m = Eigen::Vector3d(0, 0, 1);
+  }
+  static VirtualCrazyflieParams Believing(const core::VehicleParams& v) {
+    VirtualCrazyflieParams p;
+    p.believed = v;
+    return p;
+  }
 
   /// Runs until t_end_ns, sending `command` every 100 ms; calls
   /// observe(t, state) after every control step.
@@ -104,6 +111,30 @@ TEST(VirtualCrazyflieClosedLoop, HoverHoldsWithFullState) {
           max_dev = std::max(max_dev, (x.p_W_m - Eigen::Vector3d(0, 0, 1)).norm());
         });
   EXPECT_LT(max_dev, 0.005);
+}
+
+TEST(VirtualCrazyflieClosedLoop, YawFollowsTheIntegratedYawRate) {
+  // Tangential tilt: enough yaw authority to turn (radial has ~0.2 mN m).
+  core::VehicleParams v;
+  v.geometry.tilt = core::TiltDirection::kTangential;
+  World w(v);
+  double unwrapped_rad = 0, last_rad = 0, at_6s_rad = 0;
+  w.Run(10 * kS, crtp::VelocityWorld{0, 0, 0, 5.f},
+        [&](std::int64_t t, const core::RigidBodyState& x, const Actuation&) {
+          if (t == 6 * kS) at_6s_rad = unwrapped_rad;
+          const double yaw = core::YawOf(x.q_WB);
+          double d = yaw - last_rad;
+          if (d > core::kPi) d -= 2 * core::kPi;
+          if (d < -core::kPi) d += 2 * core::kPi;
+          unwrapped_rad += d;
+          last_rad = yaw;
+        });
+  // The setpoint turns at exactly 5 deg/s; the heading follows it the way
+  // and at the pace the yaw PD allows (its slow pole is k_yaw / (k_rate +
+  // d_rot), about 7 s, and it lags the ramp by d_rot r / k_yaw, ~25 deg).
+  EXPECT_NEAR(w.cf().yaw_setpoint_rad() / core::kDegToRad, 50.0, 0.5);
+  EXPECT_GT(unwrapped_rad / core::kDegToRad, 20.0);
+  EXPECT_GT((unwrapped_rad - at_6s_rad) / 4.0 / core::kDegToRad, 3.0) << "still turning";
 }
 
 TEST(VirtualCrazyflieClosedLoop, SilenceLevelsOutThenLocks) {

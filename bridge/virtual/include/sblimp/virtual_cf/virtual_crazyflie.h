@@ -242,6 +242,10 @@ class VirtualCrazyflie {
   const VirtualCrazyflieParams& params() const { return params_; }
   /// The believed vehicle with the gains params have set.
   const core::VehicleParams& believed() const { return believed_; }
+  /// [rad] the yaw setpoint velocity_world integrates (or full_state's).
+  double yaw_setpoint_rad() const {
+    return setpoint_kind_ == SetpointKind::kTrack ? ref_.yaw_rad : vsp_.yaw_rad;
+  }
   /// A param's current value as a double (TOC id); NaN for an unknown id.
   double ParamValueOf(int id) const;
   /// [V] pm.vbat at now_ns.
