@@ -187,7 +187,9 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
   try {
     const config::SwarmConfig swarm = config::LoadSwarmConfig(o.swarm_path);
     for (const config::VehicleEntry& v : swarm.vehicles) {
-      if (v.hardware_uri.empty()) continue;  // simulated: the world writes its mocap
+      // Simulated, or a virtual Crazyflie flown in sblimp-sim's world: the
+      // world writes its mocap (one writer per topic and vehicle).
+      if (v.hardware_uri.empty() || v.hardware.virtual_crazyflie) continue;
       routes.push_back(natnet::RouteEntry{v.hardware.rigid_body, v.id});
       vehicle_ids.push_back(v.id);
     }
@@ -195,7 +197,8 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
     return Usage(e.what());
   }
   if (routes.empty())
-    return Usage(o.swarm_path + ": no real vehicle (one with hardware.uri) to publish mocap for");
+    return Usage(o.swarm_path +
+                 ": no real vehicle (hardware.uri, not virtual) to publish mocap for");
   std::unique_ptr<natnet::MocapRouter> router;
   try {
     router = std::make_unique<natnet::MocapRouter>(routes, router_options);

@@ -10,7 +10,7 @@
 namespace sblimp::mocap {
 
 struct RunOptions {
-  std::string swarm_path;      ///< required: the vehicles with hardware.uri are real
+  std::string swarm_path;      ///< required: vehicles with hardware.uri (not virtual) are real
   std::string natnet_version;  ///< live: the server's (required without --server)
   std::string multicast_group = "239.255.42.99";  ///< live; ignored with unicast
   bool unicast = false;                           ///< live: bind local_ip, join no group

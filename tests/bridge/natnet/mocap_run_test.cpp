@@ -3,7 +3,8 @@
 // in its partition, a MocapPose per frame and then the Tick listing it,
 // and nothing for a simulated vehicle; SIGTERM ends it with a summary.
 // Swarm: tests/bridge/natnet/swarms/two_real_one_sim.yaml (vehicle 1 =
-// rigid body 5, vehicle 2 = rigid body 2, vehicle 3 simulated).
+// rigid body 5, vehicle 2 = rigid body 2, vehicle 3 simulated, vehicle 6 a
+// virtual Crazyflie that sblimp-sim's world flies).
 // DDS domains 230..232 (SBLIMP_TEST_DOMAIN plus the case's offset).
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -146,16 +147,18 @@ struct Readers {
         tick_topic(participant),
         v1(participant, 1, mocap_topic, tick_topic),
         v2(participant, 2, mocap_topic, tick_topic),
-        v3(participant, 3, mocap_topic, tick_topic) {}
+        v3(participant, 3, mocap_topic, tick_topic),
+        v6(participant, 6, mocap_topic, tick_topic) {}
   void Drain() {
     v1.Drain();
     v2.Drain();
     v3.Drain();
+    v6.Drain();
   }
   dds::Participant participant;
   dds::Topic<sblimp_MocapPose> mocap_topic;
   dds::Topic<sblimp_Tick> tick_topic;
-  VehicleReaders v1, v2, v3;
+  VehicleReaders v1, v2, v3, v6;
 };
 
 // The lockstep contract, one vehicle: tick k follows its pose and lists its
@@ -224,6 +227,8 @@ TEST(MocapRun, ReplayWritesPoseThenTickPerRealVehicle) {
   ExpectPoseThenTick(readers.v2, 20, 10'000'000, 10'000'000, 10);
   EXPECT_TRUE(readers.v3.poses.empty());  // simulated: the world's job
   EXPECT_TRUE(readers.v3.tick_copies.empty());
+  EXPECT_TRUE(readers.v6.poses.empty());  // virtual: the world's job too
+  EXPECT_TRUE(readers.v6.tick_copies.empty());
 
   ASSERT_EQ(readers.v1.poses.size(), 20u);
   for (std::size_t i = 0; i < readers.v1.poses.size(); ++i) {
@@ -312,7 +317,9 @@ TEST(MocapRun, LiveUnicastFramesThenSigterm) {
     natnet::testing::WireRigidBody b2;
     b2.id = 2;
     if (i == 4) b2.x = std::numeric_limits<float>::quiet_NaN();  // rejected
-    f.rigid_bodies = {b5, b2};
+    natnet::testing::WireRigidBody b6;  // the virtual vehicle's id: no one's here
+    b6.id = 6;
+    f.rigid_bodies = {b5, b2, b6};
     const auto w = natnet::testing::WriteFrame(f, true);
     ASSERT_EQ(sendto(fd, w.bytes.data(), w.bytes.size(), 0, reinterpret_cast<sockaddr*>(&to),
                      sizeof to),
@@ -347,6 +354,8 @@ TEST(MocapRun, LiveUnicastFramesThenSigterm) {
   const std::string out = mocap.Stdout();
   EXPECT_NE(out.find("10 frames"), std::string::npos) << out;
   EXPECT_NE(out.find("rejects: 1 (non-finite 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("unknown bodies: 10"), std::string::npos) << out;
+  EXPECT_TRUE(readers.v6.tick_copies.empty());
   EXPECT_NE(out.find("latency p50 6.500 ms, p99 6.500 ms"), std::string::npos) << out;
   EXPECT_NE(out.find("undecodable frames 1"), std::string::npos) << out;
 }

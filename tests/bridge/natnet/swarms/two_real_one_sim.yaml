@@ -1,5 +1,6 @@
 # sblimp-mocap run tests: vehicles 1 and 2 are real (rigid bodies 5 and 2,
-# the default for 2), vehicle 3 is simulated and gets no mocap from NatNet.
+# the default for 2); vehicle 3 is simulated and vehicle 6 a virtual
+# Crazyflie in sblimp-sim's world: neither gets mocap from NatNet.
 world: ../../../../deploy/worlds/empty.yaml
 geofence: {min_W_m: [-3, -3, -1], max_W_m: [3, 3, 3]}
 vehicles:
@@ -11,3 +12,6 @@ vehicles:
     hardware: {uri: radio://0/80/2M/E7E7E7E702}
   - id: 3
     start: {p_W_m: [2, 0, 1], yaw_deg: 0}
+  - id: 6
+    start: {p_W_m: [3, 0, 1], yaw_deg: 0}
+    hardware: {uri: "udp://127.0.0.1:19850", virtual: true, rigid_body: 6}
