@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "sblimp/crtp/quantize.h"
 
@@ -123,7 +124,17 @@ const VirtualCrazyflieParams& Checked(const VirtualCrazyflieParams& p) {
   return p;
 }
 
+template <std::size_t... I>
+const char* KindNameAt(std::size_t i, std::index_sequence<I...>) {
+  static const char* const names[] = {crtp::KindName(crtp::Message(std::in_place_index<I>))...};
+  return i < sizeof...(I) ? names[i] : "unknown";
+}
+
 }  // namespace
+
+const char* MessageKindName(std::size_t index) {
+  return KindNameAt(index, std::make_index_sequence<kMessageKinds>{});
+}
 
 const char* ToString(Stage s) {
   switch (s) {

@@ -94,6 +94,13 @@ TEST(VirtualCrazyflieProtocol, SafelinkEnableIsEchoedAndResendsAreNotExecuted) {
   EXPECT_EQ(plain.counters().resends, 0u);
 }
 
+TEST(VirtualCrazyflieProtocol, PacketKindsAreNamedAsTheCodecNamesThem) {
+  EXPECT_STREQ(MessageKindName(VariantIndex<crtp::VelocityWorld, crtp::Message>::value),
+               "velocity_world");
+  EXPECT_STREQ(MessageKindName(VariantIndex<crtp::ExtPose, crtp::Message>::value), "extpose");
+  EXPECT_STREQ(MessageKindName(kMessageKinds), "unknown");
+}
+
 TEST(VirtualCrazyflieProtocol, NullPacketsAreCountedAndIgnored) {
   VirtualCrazyflie cf;
   Replies out;

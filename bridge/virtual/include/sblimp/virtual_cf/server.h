@@ -26,7 +26,10 @@
 /// - One clock: packets are handled at the now_ns of the latest Step or
 ///   OnImu call (the simulator's time, 0 before the first), so the
 ///   commander watchdog and the pose stamps run on sim time whatever the
-///   wall-clock rate.
+///   wall-clock rate. Packets that arrive before the first Step or OnImu
+///   are stamped 0: start ticking before clients send setpoints, or a
+///   simulator clock far from 0 makes them look ancient (the watchdog then
+///   locks at the first Step).
 /// - The destructor stops and joins the thread and closes the socket.
 ///   Not copyable, not movable.
 ///
@@ -82,7 +85,8 @@ class VirtualCrazyflieServer {
 
   VirtualCrazyflieCounters counters() const;
   ServerCounters server_counters() const;
-  /// Runs fn on the vehicle under the mutex (status, tests).
+  /// Runs fn on the vehicle under the mutex (status, tests); fn must not
+  /// call back into the server.
   void With(const std::function<void(const VirtualCrazyflie&)>& fn) const;
 
  private:

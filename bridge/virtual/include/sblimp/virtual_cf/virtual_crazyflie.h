@@ -188,6 +188,10 @@ struct VariantIndex<T, std::variant<Ts...>> {
 };
 
 inline constexpr std::size_t kMessageKinds = std::variant_size_v<crtp::Message>;
+/// The codec's kind name of crtp::Message alternative `index`
+/// ("velocity_world", "extpose", ...), for printing by_kind; "unknown" past
+/// the end.
+const char* MessageKindName(std::size_t index);
 
 struct VirtualCrazyflieCounters {
   std::uint64_t packets = 0;  ///< uplink packets handed in (unicast and broadcast)
