@@ -4,10 +4,12 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 namespace sblimp::natnet {
@@ -39,6 +41,9 @@ int OpenUdp(const in_addr& addr, std::uint16_t port, bool reuse, int rcvbuf, con
   }
   // Best effort: the kernel caps it at net.core.rmem_max.
   (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  // The kernel's receive time (CLOCK_REALTIME), so a datagram that waited
+  // in the queue is stamped when it arrived, not when it was read.
+  (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
   sockaddr_in local{};
   local.sin_family = AF_INET;
   local.sin_addr = addr;
@@ -137,9 +142,16 @@ int UdpReceiver::Receive(int timeout_ms, std::uint8_t* buffer, std::size_t capac
   for (nfds_t i = 0; i < n; ++i) {
     if ((fds[i].revents & (POLLIN | POLLERR)) == 0) continue;
     sockaddr_in from{};
-    socklen_t from_len = sizeof from;
-    const ssize_t got = recvfrom(fds[i].fd, buffer, capacity, MSG_TRUNC | MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &from_len);
+    iovec iov{buffer, capacity};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t got = recvmsg(fds[i].fd, &msg, MSG_TRUNC | MSG_DONTWAIT);
     if (got < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
       // ICMP port unreachable from a server that is not up yet surfaces as
@@ -152,6 +164,13 @@ int UdpReceiver::Receive(int timeout_ms, std::uint8_t* buffer, std::size_t capac
     info->socket = i == 0 ? SocketKind::kData : SocketKind::kCommand;
     info->from_ipv4 = ntohl(from.sin_addr.s_addr);
     info->from_port = ntohs(from.sin_port);
+    info->receipt_realtime_ns = 0;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      info->receipt_realtime_ns = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+    }
     return 1;
   }
   return 0;

@@ -97,7 +97,8 @@ void PrintSummary(const natnet::MocapRouter& router, const MocapTopics& topics,
                 static_cast<double>(router.options().default_latency_ns) * 1e-6);
   }
   std::printf(
-      "  latency defaulted: %llu frames (%llu implausible), host clock stepped back: %llu\n",
+      "  latency defaulted: %llu frames (%llu implausible); stamps raised to keep increasing: "
+      "%llu\n",
       static_cast<unsigned long long>(c.latency_default),
       static_cast<unsigned long long>(c.latency_implausible),
       static_cast<unsigned long long>(c.clock_steps_back));
@@ -320,7 +321,10 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
       return kExitFailure;
     }
     if (got == 0) continue;
-    const std::int64_t receipt_ns = RealtimeNs();
+    // The kernel's receive time when it gives one: the loop may have been
+    // busy (or holding for --wait-readers) while the datagram waited.
+    const std::int64_t receipt_ns =
+        info.receipt_realtime_ns > 0 ? info.receipt_realtime_ns : RealtimeNs();
     ++live.datagrams;
     if (info.truncated) {
       ++live.truncated;

@@ -134,7 +134,8 @@ std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop.store(true); }
 
 void AddRunOptions(CLI::App* run, sblimp::mocap::RunOptions* o) {
-  run->add_option("--swarm", o->swarm_path, "swarm file: its vehicles with a hardware.uri, not virtual, are real")
+  run->add_option("--swarm", o->swarm_path,
+                  "swarm file: its vehicles with a hardware.uri, not virtual, are real")
       ->required();
   run->add_option("--natnet-version", o->natnet_version,
                   "NatNet version the server streams (live; NAT_SERVERINFO's when --server)");

@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -94,6 +95,8 @@ TEST(NatNetReceiver, UnicastFrameOnLoopbackDecodes) {
   wire.rigid_bodies = {body};
   const testing::Written w = testing::WriteFrame(wire, false);
   FakeServer server;
+  timespec before{};
+  clock_gettime(CLOCK_REALTIME, &before);
   server.SendTo(receiver.data_port(), w.bytes);
 
   std::vector<std::uint8_t> buf(kMaxDatagramBytes);
@@ -102,6 +105,11 @@ TEST(NatNetReceiver, UnicastFrameOnLoopbackDecodes) {
   EXPECT_EQ(info.size, w.bytes.size());
   EXPECT_EQ(info.socket, SocketKind::kData);
   EXPECT_FALSE(info.truncated);
+  // Stamped by the kernel on arrival, on the host's CLOCK_REALTIME.
+  const std::int64_t before_ns =
+      static_cast<std::int64_t>(before.tv_sec) * 1'000'000'000 + before.tv_nsec;
+  EXPECT_GE(info.receipt_realtime_ns, before_ns);
+  EXPECT_LT(info.receipt_realtime_ns, before_ns + 2'000'000'000);
   EXPECT_EQ(FormatAddress(info.from_ipv4, info.from_port),
             "127.0.0.1:" + std::to_string(server.port()));
   auto frame = std::make_unique<Frame>();

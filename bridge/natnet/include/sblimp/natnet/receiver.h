@@ -13,7 +13,8 @@
 ///     (1510) and receives NAT_SERVERINFO. Frames arriving on it are
 ///     delivered too: the references decode frames on both sockets.
 /// Receive() waits on both with poll(); EINTR returns 0 so a signal handler
-/// that sets a flag stops the caller's loop promptly.
+/// that sets a flag stops the caller's loop promptly. Each datagram carries
+/// the kernel's receive time (SO_TIMESTAMPNS, CLOCK_REALTIME).
 
 #include <cstddef>
 #include <cstdint>
@@ -53,6 +54,9 @@ struct DatagramInfo {
   std::uint32_t from_ipv4 = 0;  ///< sender address, host byte order
   std::uint16_t from_port = 0;  ///< sender port
   bool truncated = false;       ///< larger than the buffer (MSG_TRUNC): the rest is lost
+  /// When the kernel received it, CLOCK_REALTIME ns (SO_TIMESTAMPNS); 0 if
+  /// the kernel gave none (then take the clock on return).
+  std::int64_t receipt_realtime_ns = 0;
 };
 
 /// "a.b.c.d:port" (for logs).

@@ -105,7 +105,9 @@ struct RouterCounters {
   std::uint64_t latency_software = 0;
   std::uint64_t latency_default = 0;
   std::uint64_t latency_implausible = 0;  ///< measured, not believed (defaulted)
-  std::uint64_t clock_steps_back = 0;     ///< receipt_ns <= the last stamp
+  /// receipt_ns <= the last stamp (the host clock stepped back, or datagrams
+  /// were read out of arrival order): the stamp was raised to last + 1 ns.
+  std::uint64_t clock_steps_back = 0;
   std::uint64_t rejected() const {
     return rejected_non_finite + rejected_not_unit + rejected_duplicate;
   }
