@@ -358,6 +358,23 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
                        version ? "decoded with --natnet-version" : "not decoded");
         if (server.clock_frequency_hz > 0)
           router->set_clock_frequency_hz(server.clock_frequency_hz);
+        // Motive says where it streams: a mismatch is why no frame arrives.
+        if (server.has_connection_info) {
+          char group[16];
+          std::snprintf(group, sizeof group, "%u.%u.%u.%u", server.multicast_group[0],
+                        server.multicast_group[1], server.multicast_group[2],
+                        server.multicast_group[3]);
+          if (server.multicast == o.unicast ||
+              (server.multicast && o.multicast_group != group) ||
+              server.data_port != o.data_port)
+            std::fprintf(stderr,
+                         "sblimp-mocap run: warning: Motive streams %s%s to port %u; this run "
+                         "listens %s%s on port %d\n",
+                         server.multicast ? "multicast " : "unicast",
+                         server.multicast ? group : "", server.data_port,
+                         o.unicast ? "unicast" : "multicast ",
+                         o.unicast ? "" : o.multicast_group.c_str(), o.data_port);
+        }
         have_server_info = true;
       }
       continue;
