@@ -46,6 +46,11 @@ RadioRegistry& Registry() {
 
 }  // namespace
 
+SharedRadio SharedCrazyradio(int dongle) {
+  RadioRegistry::Found found = Registry().Get(dongle);
+  return SharedRadio{std::move(found.radio), std::move(found.error)};
+}
+
 OpenedLink OpenLink(const LinkUri& uri) {
   OpenedLink out;
   if (const auto* udp = std::get_if<UdpUri>(&uri)) {

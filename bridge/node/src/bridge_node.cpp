@@ -12,7 +12,12 @@
 #include <thread>
 #include <variant>
 
+#include <spdlog/spdlog.h>
+
 #include "sblimp/bridge/bridge_topics.h"
+#include "sblimp/crtp/codec.h"
+#include "sblimp/crtp/quantize.h"
+#include "sblimp/link/crtp_link.h"
 
 namespace sblimp::bridge {
 namespace {
@@ -61,6 +66,15 @@ std::uint8_t PackedItemId(const BridgeVehicle& v) {
   return static_cast<std::uint8_t>(v.id & 0xFF);
 }
 
+std::string JsonEscaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out;
+}
+
 constexpr std::int64_t kEstopResend_ns = 500'000'000;  // UDP may drop it; the firmware latches
 
 }  // namespace
@@ -107,9 +121,42 @@ std::vector<BridgeVehicle> HardwareVehicles(const config::SwarmConfig& swarm,
 }
 
 
+link::BudgetReport CheckBridgeBudget(const BridgeOptions& options, const RadioBudgetOptions& radio) {
+  const connection::ConnectionOptions& c = options.connection;
+  const double downlink_hz = (c.log_imu ? 1000.0 / c.imu_period_ms : 0.0) +
+                             (c.log_estimate ? 2 * 1000.0 / c.estimate_period_ms : 0.0) +
+                             (c.log_battery ? 1000.0 / c.battery_period_ms : 0.0);
+  std::map<int, link::RadioPlan> plans;
+  std::map<int, bool> all_packed;
+  for (const BridgeVehicle& v : options.vehicles) {
+    const auto* uri = std::get_if<link::RadioUri>(&v.uri);
+    if (uri == nullptr) continue;
+    link::RadioPlan& plan = plans[uri->dongle];
+    plan.radio_index = uri->dongle;
+    plan.model = radio.model;
+    plan.capacity_pkt_s = radio.capacity_pkt_s;
+    plan.vehicles.push_back(link::VehicleRates{v.id, radio.setpoint_hz, radio.mocap_hz, downlink_hz});
+    const bool packed = v.hardware.mocap == config::HardwareLink::MocapRoute::kPacked;
+    const auto seen = all_packed.find(uri->dongle);
+    all_packed[uri->dongle] = seen == all_packed.end() ? packed : seen->second && packed;
+  }
+  std::vector<link::RadioPlan> list;
+  for (auto& [dongle, plan] : plans) {
+    plan.extpose = all_packed[dongle] ? link::ExtposeMode::kPackedBroadcast : link::ExtposeMode::kPerVehicle;
+    list.push_back(plan);
+  }
+  return link::CheckRadioBudget(list);
+}
+
 namespace {
 
 struct LinkGroup {
+  // A dongle's group: its packed poses are broadcast once per pass.
+  bool radio = false;
+  int dongle = 0;
+  std::shared_ptr<link::Crazyradio> broadcaster;  // opened at the first broadcast
+  std::vector<std::pair<std::size_t, crtp::PackedPoseItem>> pending_poses;  // (vehicle, item)
+  std::uint64_t broadcasts = 0, broadcast_failures = 0;
   std::mutex mutex;
   std::condition_variable wake;
   bool dirty = false;
@@ -179,6 +226,11 @@ struct VehicleRoute {
   std::int64_t last_estop_ns = 0;
   std::int64_t next_status_ns = 0;
   std::int64_t last_setpoint_ns = 0;  // anything through SendSetpoint, steady
+  bool broadcast_poses = false;       // a radio vehicle with `mocap: packed`
+  std::optional<connection::State> last_state;  // logged once per change
+  std::string last_reason;
+  std::int64_t health_window_ns = 0;  // start of the current 1 s health window
+  link::LinkCounters health_before;
   BridgeVehicleSummary summary;
   std::vector<std::int64_t> latency_ns;
   std::size_t latency_next = 0;
@@ -216,6 +268,12 @@ struct BridgeNode::Impl {
       LinkGroup& g = *groups[group_of[key]];
       g.vehicles.push_back(vehicles.size() - 1);
       vehicles.back()->group = &g;
+      if (const auto* radio = std::get_if<link::RadioUri>(&v.uri)) {
+        g.radio = true;
+        g.dongle = radio->dongle;
+        vehicles.back()->broadcast_poses =
+            v.hardware.mocap == config::HardwareLink::MocapRoute::kPacked;
+      }
     }
     for (auto& route : vehicles) AttachReaders(*route);
     estop_reader.emplace(swarm, estop_topic, dds::TopicQos<sblimp_EmergencyStop>(dds::RunMode::kRealtime),
@@ -295,6 +353,17 @@ struct BridgeNode::Impl {
       route->estimate.write(out);
       ++route->summary.estimates;
     });
+    r.conn->set_state_callback([route](connection::State state, const std::string& reason) {
+      // Each change once: a missing dongle retried every few seconds says so once.
+      if (state == route->last_state && reason == route->last_reason) return;
+      route->last_state = state;
+      route->last_reason = reason;
+      if (state == connection::State::kLost)
+        spdlog::warn("vehicle {} ({}): link lost: {}", route->spec.id, route->summary.uri, reason);
+      else
+        spdlog::info("vehicle {} ({}): {}{}{}", route->spec.id, route->summary.uri,
+                     connection::ToString(state), reason.empty() ? "" : ": ", reason);
+    });
     r.conn->set_battery_callback([route](const connection::BatterySample& s) {
       sblimp_Battery out{};
       ToBattery(route->spec.id, route->clock.ToSwarm(RealtimeNs()), s, &out);
@@ -305,7 +374,8 @@ struct BridgeNode::Impl {
 
   // One pass over a vehicle: drive its connection, then forward what DDS
   // brought.
-  void Serve(VehicleRoute& r, std::int64_t now_ns) {
+  void Serve(std::size_t index, std::int64_t now_ns) {
+    VehicleRoute& r = *vehicles[index];
     Mailbox box;
     {
       std::lock_guard<std::mutex> lock(r.mutex);
@@ -337,7 +407,12 @@ struct BridgeNode::Impl {
       if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, 0)) ++r.summary.idle_stops;
       r.last_setpoint_ns = now_ns;
     }
-    if (box.pose && connected) {
+    if (box.pose && r.broadcast_poses) {
+      // The seam's checks (tracked, finite, fits int16 mm); its one item joins the broadcast.
+      const std::optional<crtp::Message> item = ToPackedPose(*box.pose, PackedItemId(r.spec));
+      if (item) r.group->pending_poses.emplace_back(index, std::get<crtp::PackedExtPose>(*item).items[0]);
+      else ++r.summary.poses_untracked;
+    } else if (box.pose && connected) {
       const bool packed = r.spec.hardware.mocap == config::HardwareLink::MocapRoute::kPacked;
       const std::optional<crtp::Message> m =
           packed ? ToPackedPose(*box.pose, PackedItemId(r.spec)) : ToExtPose(*box.pose);
@@ -353,9 +428,62 @@ struct BridgeNode::Impl {
       sblimp_LinkStatus out{};
       ToLinkStatus(r.spec.id, r.clock.ToSwarm(RealtimeNs()), s, &out);
       r.link_status.write(out);
+      if (r.group->radio) CheckHealth(r, s, now_ns);
       std::lock_guard<std::mutex> lock(r.status_mutex);
       r.status = std::move(s);
     }
+  }
+
+  // Once a second: ack rate and latency of a radio link against the limits.
+  void CheckHealth(VehicleRoute& r, const connection::Status& s, std::int64_t now_ns) {
+    if (s.state != connection::State::kConnected) {
+      r.health_window_ns = 0;
+      return;
+    }
+    if (r.health_window_ns == 0) {
+      r.health_window_ns = now_ns;
+      r.health_before = s.link.counters;
+      return;
+    }
+    if (now_ns - r.health_window_ns < 1'000'000'000) return;
+    const auto warnings = link::CheckLinkHealth(r.summary.uri, r.health_before, s.link.counters,
+                                                s.link.rtt_s < 0 ? 0.0 : s.link.rtt_s);
+    r.health_window_ns = now_ns;
+    r.health_before = s.link.counters;
+    if (warnings.empty()) return;
+    if (r.summary.health_warnings++ % 10 == 0)  // one line per 10 s of trouble
+      for (const std::string& w : warnings) spdlog::warn("vehicle {}: {}", r.spec.id, w);
+    r.summary.last_health_warning = warnings.front();
+  }
+
+  // A dongle's packed poses of this pass, two per unacked broadcast.
+  void BroadcastPoses(LinkGroup& g) {
+    if (g.pending_poses.empty()) return;
+    if (!g.broadcaster) {
+      link::SharedRadio shared = link::SharedCrazyradio(g.dongle);
+      if (!shared.radio) {
+        g.broadcast_failures += g.pending_poses.size();
+        g.pending_poses.clear();
+        return;
+      }
+      g.broadcaster = std::move(shared.radio);
+    }
+    const auto& first = std::get<link::RadioUri>(vehicles[g.pending_poses.front().first]->spec.uri);
+    const link::RadioTarget target = link::TargetOf(first);
+    for (std::size_t i = 0; i < g.pending_poses.size(); i += crtp::PackedExtPose::kMaxItems) {
+      crtp::PackedExtPose m;
+      for (std::size_t j = i; j < std::min(g.pending_poses.size(), i + crtp::PackedExtPose::kMaxItems); ++j)
+        m.items.push_back(g.pending_poses[j].second);
+      const auto packet = crtp::Encode(crtp::Message{m});
+      std::uint8_t bytes[1 + crtp::kMaxPayload];
+      const std::size_t n = packet ? packet.value().ToBytes(bytes, sizeof bytes) : 0;
+      const bool sent = n > 0 && g.broadcaster->SendBroadcast(target, bytes, n);
+      if (sent) ++g.broadcasts;
+      else ++g.broadcast_failures;
+      for (std::size_t j = i; j < std::min(g.pending_poses.size(), i + crtp::PackedExtPose::kMaxItems); ++j)
+        if (sent) ++vehicles[g.pending_poses[j].first]->summary.poses_forwarded;
+    }
+    g.pending_poses.clear();
   }
 
   void ForwardSetpoint(VehicleRoute& r, const Mailbox& box, std::int64_t now_ns) {
@@ -385,7 +513,8 @@ struct BridgeNode::Impl {
 
   void LinkThread(LinkGroup& g) {
     while (!stop_threads.load()) {
-      for (const std::size_t i : g.vehicles) Serve(*vehicles[i], SteadyNs());
+      for (const std::size_t i : g.vehicles) Serve(i, SteadyNs());
+      if (g.radio) BroadcastPoses(g);
       std::unique_lock<std::mutex> lock(g.mutex);
       // Woken at once by new DDS samples; otherwise every 1 ms, the
       // Connection's own cadence (keepalives, re-sends, downlink polling).
@@ -460,10 +589,14 @@ BridgeRunSummary BridgeNode::Run(const std::atomic<bool>& stop, double duration_
     const connection::Status s = route->conn->status();
     BridgeVehicleSummary v = route->summary;
     v.state = connection::ToString(s.state);
+    v.reason = s.reason;
     v.protocol_version = s.protocol_version;
     v.connects = s.counters.connects;
     v.reconnects = s.counters.reconnects;
     v.decode_errors = s.counters.decode_errors;
+    if (route->group->radio && route->group->broadcast_failures > 0)
+      v.warnings.push_back(std::to_string(route->group->broadcast_failures) +
+                           " packed-pose broadcasts failed on this dongle");
     v.ack_rate = s.link.ack_rate;
     v.rtt_s = s.link.rtt_s;
     v.warnings = s.warnings;
@@ -508,6 +641,7 @@ std::string BridgeRunSummary::Text() const {
                   static_cast<unsigned long long>(v.batteries),
                   static_cast<unsigned long long>(v.decode_errors), v.ack_rate, v.uri.c_str());
     o << line;
+    if (v.state != "connected" && !v.reason.empty()) o << "           " << v.reason << "\n";
     for (const std::string& w : v.warnings) o << "           warning: " << w << "\n";
   }
   return o.str();
@@ -522,7 +656,8 @@ std::string BridgeRunSummary::Json() const {
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const BridgeVehicleSummary& v = vehicles[i];
     o << (i ? ", " : "") << "{\"id\": " << v.id << ", \"uri\": \"" << v.uri << "\", \"state\": \""
-      << v.state << "\", \"protocol_version\": " << v.protocol_version
+      << v.state << "\", \"reason\": \"" << JsonEscaped(v.reason)
+      << "\", \"protocol_version\": " << v.protocol_version
       << ", \"connects\": " << v.connects << ", \"reconnects\": " << v.reconnects
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
@@ -530,7 +665,8 @@ std::string BridgeRunSummary::Json() const {
       << ", \"poses_forwarded\": " << v.poses_forwarded
       << ", \"poses_untracked\": " << v.poses_untracked << ", \"imu\": " << v.imu
       << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries
-      << ", \"decode_errors\": " << v.decode_errors << ", \"ack_rate\": " << v.ack_rate
+      << ", \"decode_errors\": " << v.decode_errors
+      << ", \"health_warnings\": " << v.health_warnings << ", \"ack_rate\": " << v.ack_rate
       << ", \"rtt_s\": " << v.rtt_s << "}";
   }
   o << "]}\n";

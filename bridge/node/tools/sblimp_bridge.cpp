@@ -3,11 +3,16 @@
 //
 //   sblimp-bridge --swarm deploy/swarms/NAME.yaml [--vehicles 3,4]
 //                 [--domain D] [--duration S] [--summary FILE]
+//                 [--radio-model pa|2.0] [--radio-capacity PKT_S]
+//                 [--setpoint-hz HZ] [--mocap-hz HZ]
 //
 // Every vehicle of the swarm file with a `hardware` uri (or those listed)
 // gets a link: radio://DONGLE/CHANNEL/RATE/ADDRESS or udp://HOST:PORT.
+// Before any radio is opened, each dongle's packets per second (setpoints,
+// poses, polls for the log blocks) are checked against its capacity; a
+// config that does not fit is refused with the arithmetic.
 // Exit codes: 0 stopped (SIGINT/SIGTERM or --duration), 1 runtime failure,
-// 2 bad arguments or a bad swarm file.
+// 2 bad arguments, a bad swarm file or a radio over its budget.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -47,6 +52,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10, 2550));
   app.add_option("--estimate-period-ms", options.connection.estimate_period_ms,
                  "onboard-estimate log block period, ms")->check(CLI::Range(10, 2550));
+  bridge::RadioBudgetOptions budget;
+  std::string radio_model = "pa";
+  app.add_option("--radio-model", radio_model, "Crazyradio model for the budget: pa or 2.0")
+      ->check(CLI::IsMember({"pa", "2.0"}));
+  app.add_option("--radio-capacity", budget.capacity_pkt_s,
+                 "packets/s one radio carries (default: 450 PA, 1000 2.0)")
+      ->check(CLI::Range(1.0, 100000.0));
+  app.add_option("--setpoint-hz", budget.setpoint_hz, "the agents' setpoint rate, Hz (budget)")
+      ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--mocap-hz", budget.mocap_hz, "the motion-capture frame rate, Hz (budget)")
+      ->check(CLI::Range(1.0, 1000.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -56,6 +72,15 @@ int main(int argc, char** argv) {
     const config::SwarmConfig swarm = config::LoadSwarmConfig(swarm_path);
     options.vehicles = bridge::HardwareVehicles(swarm, only);
     options.Validate();
+    budget.model = radio_model == "2.0" ? link::RadioModel::kCrazyradio2 : link::RadioModel::kCrazyradioPA;
+    const link::BudgetReport report = bridge::CheckBridgeBudget(options, budget);
+    if (!report.radios.empty()) std::cerr << "sblimp-bridge: radio budget\n" << report.explanation << "\n";
+    if (!report.ok) {
+      std::cerr << "sblimp-bridge: the requested rates exceed a radio's budget: lower "
+                   "--setpoint-hz / --mocap-hz / the log periods, use packed poses, or spread "
+                   "the vehicles over more dongles\n";
+      return 2;
+    }
   } catch (const config::ConfigError& e) {
     std::cerr << "sblimp-bridge: " << e.what() << "\n";
     return 2;

@@ -12,6 +12,23 @@ sblimp_add_gtest(NAME bridge_node_topics_test SOURCES bridge_topics_test.cpp
 sblimp_add_gtest(NAME bridge_node_test SOURCES bridge_node_test.cpp
   LIBS sblimp::bridge_node sblimp::virtual_cf LABELS dds DDS_DOMAIN 155)
 
+# sblimp-bridge refuses before opening anything: a radio over its budget
+# (three vehicles on one Crazyradio PA at 100 Hz), an unknown vehicle.
+function(bridge_cli_exit name expect regex)
+  set(cmd "$<TARGET_FILE:sblimp-bridge>" ${ARGN})
+  list(JOIN cmd "|" cmd)
+  add_test(NAME bridge_cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXPECT=${expect} "-DSTDERR_REGEX=${regex}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/bridge/crtp/expect_exit.cmake)
+  set_tests_properties(bridge_cli.${name} PROPERTIES LABELS unit)
+endfunction()
+bridge_cli_exit(over_budget 2 "total [0-9.]+ > 450.*exceed a radio's budget"
+                --swarm ${CMAKE_CURRENT_SOURCE_DIR}/three_on_one_radio.yaml --duration 0)
+bridge_cli_exit(unknown_vehicle 2 "no hardware vehicle with id 9"
+                --swarm ${CMAKE_CURRENT_SOURCE_DIR}/three_on_one_radio.yaml --vehicles 9)
+bridge_cli_exit(bad_swarm 2 "sblimp-bridge: .*broken.yaml"
+                --swarm ${CMAKE_CURRENT_SOURCE_DIR}/broken.yaml)
+
 sblimp_add_gtest(NAME bridge_sil_test SOURCES sil_test.cpp
   LIBS sblimp_report sblimp_record LABELS "scenario;dds" DDS_DOMAIN 150)
 target_compile_definitions(bridge_sil_test PRIVATE

@@ -63,4 +63,13 @@ struct OpenedLink {
 /// error naming USB 1915:7777.
 OpenedLink OpenLink(const LinkUri& uri);
 
+class Crazyradio;
+struct SharedRadio {
+  std::shared_ptr<Crazyradio> radio;  ///< null on failure
+  std::string error;
+};
+/// The process's Crazyradio for a dongle index, the one every radio:// link
+/// on it shares (opened if none is): for broadcasts to all its Crazyflies.
+SharedRadio SharedCrazyradio(int dongle);
+
 }  // namespace sblimp::link

@@ -23,7 +23,11 @@
 ///   - the emergency stop (supervisor port, or the legacy packet on old
 ///     firmware) while the swarm-wide stop is engaged or the agent reports
 ///     EMERGENCY_STOP; setpoints are then not forwarded;
-///   - each tracked mocap pose as extpose (or a one-item packed pose).
+///   - each tracked mocap pose as extpose; with `mocap: packed`, the poses
+///     of a dongle's vehicles go out as packed broadcasts, two per packet,
+///     unacked (a UDP link gets one-item packed poses).
+/// Once a second each radio link's health is checked (ack rate >= 90%,
+/// latency <= 10 ms); a breach is logged and counted.
 ///
 /// Threads: DDS listeners only drop samples into a per-vehicle mailbox and
 /// wake the vehicle's link thread, which owns the Connection (one thread per
@@ -41,6 +45,8 @@
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/connection/connection.h"
 #include "sblimp/dds/dds.h"
+#include "sblimp/link/crazyradio.h"
+#include "sblimp/link/radio_budget.h"
 #include "sblimp/link/uri.h"
 
 namespace sblimp::bridge {
@@ -87,10 +93,26 @@ struct BridgeOptions {
 std::vector<BridgeVehicle> HardwareVehicles(const config::SwarmConfig& swarm,
                                             const std::vector<int>& only_ids);
 
+/// What the radio budget assumes besides the log blocks (BridgeOptions).
+struct RadioBudgetOptions {
+  link::RadioModel model = link::RadioModel::kCrazyradioPA;
+  double capacity_pkt_s = 0;  ///< [packets/s] 0: the model's default (450 PA, 1000 2.0)
+  double setpoint_hz = 100;   ///< [Hz] the agents' control rate, (0, 1000]
+  double mocap_hz = 100;      ///< [Hz] the motion-capture frame rate, (0, 1000]
+};
+
+/// The radio vehicles' packets per second per dongle against its capacity,
+/// with the arithmetic (link::CheckRadioBudget). Downlink: the IMU block,
+/// the two estimate blocks and the battery block at their periods. A radio
+/// whose vehicles all take packed poses is planned with broadcasts.
+/// Vehicles on UDP have no radio budget.
+link::BudgetReport CheckBridgeBudget(const BridgeOptions& options, const RadioBudgetOptions& radio);
+
 struct BridgeVehicleSummary {
   std::uint16_t id = 0;
   std::string uri;
   std::string state;  ///< the connection's at the end
+  std::string reason;  ///< why it is in that state (e.g. no Crazyradio found)
   int protocol_version = -1;
   std::uint64_t connects = 0, reconnects = 0;
   std::uint64_t setpoints_forwarded = 0;  ///< agent setpoints sent up
@@ -100,6 +122,8 @@ struct BridgeVehicleSummary {
   std::uint64_t poses_forwarded = 0, poses_untracked = 0;
   std::uint64_t imu = 0, estimates = 0, batteries = 0;
   std::uint64_t decode_errors = 0;
+  std::uint64_t health_warnings = 0;  ///< seconds the link was unhealthy (radio: ack < 90%, > 10 ms)
+  std::string last_health_warning;
   double ack_rate = -1;
   double rtt_s = -1;
   std::vector<std::string> warnings;
