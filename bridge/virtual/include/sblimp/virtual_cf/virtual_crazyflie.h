@@ -17,15 +17,18 @@
 ///                default 12; lower versions make the firmware's choices:
 ///                at <= 8 generic commander types 8/9/10 are unknown, below
 ///                12 the supervisor port 9 is unknown).
-///     link       null packets (any payload) are counted and ignored; `FF 05 e` turns
-///                safelink on/off and is echoed verbatim (nrf esb.c). With
+///     link       null packets (any payload) are counted and ignored;
+///                `FF 05 e` turns safelink on/off and is echoed verbatim
+///                (nrf esb.c). With
 ///                safelink on, both sequence bits start at 1 (esb.c) and
 ///                a packet whose up bit (0x08) equals the last accepted one
 ///                is a resend: counted, not executed. Answers carry the
 ///                down bit (0x04) the nrf would put on its ack; when the
 ///                uplink's down bit repeats (the client lost our answer),
 ///                the previous answers are sent again. No empty acks: over
-///                UDP there is nothing to ack.
+///                UDP there is nothing to ack. (A radio carries one answer
+///                per ack; here all answers to one packet share its down
+///                bit. CrazySim-style UDP links do not use safelink.)
 ///     log        TOC info/items (V2), control (reset, create, append,
 ///                start, start V2, stop, delete) answered `cmd id errno`:
 ///                ENOENT unknown block or variable, EEXIST block exists,
@@ -73,8 +76,10 @@
 ///   zero velocity at the held yaw (kLevel; hover thrust from a level state
 ///   at rest while there is no estimate); motors_off_after_s old, the
 ///   motors go off and stay off (kLocked) until a reboot, i.e. a new
-///   VirtualCrazyflie. A stop setpoint or stabilizer.stop turns the motors
-///   off (kStopped) until the next setpoint. An emergency stop latches the
+///   VirtualCrazyflie. A stop setpoint turns the motors off (kStopped)
+///   until the next setpoint; so does stabilizer.stop while it is nonzero.
+///   Neither locks on silence (the firmware locks only a flying vehicle).
+///   An emergency stop latches the
 ///   motors off (kEmergencyStop). The SBlimp controller on board runs on
 ///   the estimate with the believed vehicle parameters: velocity_world ->
 ///   VelocityController (yaw setpoint integrated from the yaw rate, starting
