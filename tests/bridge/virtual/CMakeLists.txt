@@ -6,3 +6,8 @@ foreach(unit protocol watchdog closed_loop server)
 endforeach()
 sblimp_add_gtest(NAME bridge_virtual_alloc_test SOURCES alloc_test.cpp
   LIBS sblimp::virtual_cf sblimp_test_allocation_counter)
+# End to end with the bridge's connection layer, when it is part of the build.
+if(TARGET sblimp::connection)
+  sblimp_add_gtest(NAME bridge_virtual_connection_test SOURCES connection_test.cpp
+    LIBS sblimp::virtual_cf sblimp::connection)
+endif()
