@@ -10,13 +10,17 @@
 
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace sblimp::virtual_cf {
 
 VirtualCrazyflieServer::VirtualCrazyflieServer(const link::UdpUri& bind,
                                                const VirtualCrazyflieParams& params,
                                                bool answer_null_packets)
-    : vehicle_(params), answer_null_packets_(answer_null_packets), host_(bind.host) {
+    : params_(params),
+      vehicle_(params),
+      answer_null_packets_(answer_null_packets),
+      host_(bind.host) {
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
@@ -148,6 +152,12 @@ Actuation VirtualCrazyflieServer::Step(std::int64_t now_ns) {
   vehicle_.CollectDue(now_ns, &due);
   SendAll(due);
   return a;
+}
+
+void VirtualCrazyflieServer::Reboot() {
+  VirtualCrazyflie fresh(params_);  // built outside the lock: it allocates
+  std::lock_guard<std::mutex> lock(mu_);
+  vehicle_ = std::move(fresh);
 }
 
 VirtualCrazyflieCounters VirtualCrazyflieServer::counters() const {

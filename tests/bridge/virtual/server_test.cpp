@@ -83,6 +83,23 @@ TEST(VirtualCrazyflieServer, StepSendsDueLogDataAndFlies) {
   EXPECT_TRUE(a.armed);
 }
 
+TEST(VirtualCrazyflieServer, RebootLeavesTheLockedStage) {
+  VirtualCrazyflieServer server(Loopback(0));
+  ASSERT_TRUE(server.ok()) << server.error();
+  link::UdpTransport client(Loopback(server.port()));
+  (void)server.Step(0);
+  ASSERT_EQ(client.Send(Up(crtp::EmergencyStop{})), link::LinkOutcome::kOk);
+  for (int i = 0; i < 200 && server.counters().count<crtp::EmergencyStop>() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(server.Step(1 * kMs).stage, Stage::kEmergencyStop);
+  server.Reboot();
+  EXPECT_EQ(server.Step(2 * kMs).stage, Stage::kIdle);
+  EXPECT_EQ(server.counters().packets, 0u);
+  // Still reachable on the same socket.
+  EXPECT_EQ(Down<crtp::ProtocolVersionReply>(RoundTrip(&client, crtp::ProtocolVersionRequest{})).version,
+            12);
+}
+
 TEST(VirtualCrazyflieServer, BadDatagramsAreCounted) {
   VirtualCrazyflieServer server(Loopback(0));
   ASSERT_TRUE(server.ok()) << server.error();

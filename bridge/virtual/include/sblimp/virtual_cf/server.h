@@ -83,6 +83,11 @@ class VirtualCrazyflieServer {
   /// One firmware step at now_ns, then the due log data goes out.
   Actuation Step(std::int64_t now_ns);
 
+  /// Power-cycles the vehicle: a new VirtualCrazyflie with the same params
+  /// (leaves kLocked / kEmergencyStop; blocks, params, estimate and counters
+  /// start over). The socket and the peer stay.
+  void Reboot();
+
   VirtualCrazyflieCounters counters() const;
   ServerCounters server_counters() const;
   /// Runs fn on the vehicle under the mutex (status, tests); fn must not
@@ -94,6 +99,7 @@ class VirtualCrazyflieServer {
   void SendAll(const Replies& replies);  // under mu_
 
   mutable std::mutex mu_;
+  VirtualCrazyflieParams params_;
   VirtualCrazyflie vehicle_;
   std::int64_t now_ns_ = 0;  // latest sim time seen
   bool answer_null_packets_ = false;
