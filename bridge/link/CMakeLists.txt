@@ -5,7 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 
 add_library(sblimp_link STATIC
-  src/uri.cpp src/udp_transport.cpp src/open_link.cpp
+  src/uri.cpp src/udp_address.cpp src/udp_transport.cpp src/open_link.cpp
   src/usb_device.cpp src/crazyradio.cpp src/radio_link.cpp src/radio_budget.cpp)
 add_library(sblimp::link ALIAS sblimp_link)
 target_include_directories(sblimp_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,7 @@
 #include "sblimp/link/udp_transport.h"
 
+#include "sblimp/link/udp_address.h"
+
 #include <arpa/inet.h>
 #include <netdb.h>
 #include <netinet/in.h>
@@ -15,19 +17,10 @@
 namespace sblimp::link {
 
 UdpTransport::UdpTransport(const UdpUri& uri) : uri_(ToString(LinkUri{uri})) {
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* found = nullptr;
-  const std::string port = std::to_string(uri.port);
-  if (const int rc = ::getaddrinfo(uri.host.c_str(), port.c_str(), &hints, &found); rc != 0) {
-    error_ = "udp://" + uri.host + ":" + port + ": " + ::gai_strerror(rc);
-    return;
-  }
-  const auto* peer = reinterpret_cast<const sockaddr_in*>(found->ai_addr);
-  peer_addr_ = peer->sin_addr.s_addr;
-  peer_port_ = peer->sin_port;
-  ::freeaddrinfo(found);
+  sockaddr_in peer{};
+  if (!ResolveUdp(uri, false, &peer, &error_)) return;
+  peer_addr_ = peer.sin_addr.s_addr;
+  peer_port_ = peer.sin_port;
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     error_ = std::string("socket: ") + std::strerror(errno);

@@ -1,5 +1,7 @@
 #include "sblimp/virtual_cf/server.h"
 
+#include "sblimp/link/udp_address.h"
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netdb.h>
@@ -21,18 +23,9 @@ VirtualCrazyflieServer::VirtualCrazyflieServer(const link::UdpUri& bind,
       vehicle_(params),
       answer_null_packets_(answer_null_packets),
       host_(bind.host) {
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  hints.ai_flags = AI_PASSIVE;
-  addrinfo* found = nullptr;
   const std::string port = std::to_string(bind.port);
-  if (const int rc = ::getaddrinfo(bind.host.c_str(), port.c_str(), &hints, &found); rc != 0) {
-    error_ = "udp://" + bind.host + ":" + port + ": " + ::gai_strerror(rc);
-    return;
-  }
-  sockaddr_in local = *reinterpret_cast<const sockaddr_in*>(found->ai_addr);
-  ::freeaddrinfo(found);
+  sockaddr_in local{};
+  if (!link::ResolveUdp(bind, true, &local, &error_)) return;
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     error_ = std::string("socket: ") + std::strerror(errno);

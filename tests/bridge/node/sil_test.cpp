@@ -33,7 +33,8 @@ fs::path Fly(const std::string& name, double duration_s, int domain) {
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   std::ostringstream cmd;
-  cmd << SBLIMP_LAUNCH_PATH << " " << SBLIMP_SIL_DIR << "/" << name << ".yaml"
+  // The bridge's TOC cache under the run, not in the user's ~/.cache.
+  cmd << "XDG_CACHE_HOME=" << (dir.string() + "-cache") << " " << SBLIMP_LAUNCH_PATH << " " << SBLIMP_SIL_DIR << "/" << name << ".yaml"
       << " --headless --mode realtime --duration " << duration_s << " --domain " << domain
       << " --out " << dir << " > " << dir.string() << ".log 2>&1";
   EXPECT_EQ(std::system(cmd.str().c_str()), 0) << "sblimp-launch failed; see " << dir << ".log";
