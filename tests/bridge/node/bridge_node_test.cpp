@@ -171,6 +171,36 @@ TEST(BridgeNode, SwarmEmergencyStopLatchesTheFirmware) {
   EXPECT_LE(s.vehicles[0].setpoints_forwarded, 1u);
 }
 
+TEST(BridgeNode, ReconnectsWhenTheCrazyflieComesBack) {
+  dds::Participant participant(static_cast<dds_domainid_t>(Domain(3)));
+  auto firmware = std::make_unique<virtual_cf::VirtualCrazyflieServer>(link::UdpUri{"127.0.0.1", 0});
+  ASSERT_TRUE(firmware->ok()) << firmware->error();
+  const std::uint16_t port = firmware->port();
+  BridgeOptions o;
+  BridgeVehicle v;
+  v.id = 1;
+  v.uri = link::UdpUri{"127.0.0.1", port};
+  o.vehicles = {v};
+  o.connection.toc_cache = false;
+  o.connection.reconnect_backoff_ms = 100;
+  BridgeNode node(participant, o);
+  std::atomic<bool> stop{false};
+  BridgeRunSummary summary;
+  std::thread runner([&] { summary = node.Run(stop); });
+  auto state = [&] { return node.VehicleStatus(0).state; };
+  EXPECT_TRUE(Eventually([&] { return state() == connection::State::kConnected; }));
+  firmware.reset();  // the Crazyflie goes silent (power off, out of range)
+  EXPECT_TRUE(Eventually([&] { return state() != connection::State::kConnected; }, 5000ms));
+  firmware = std::make_unique<virtual_cf::VirtualCrazyflieServer>(link::UdpUri{"127.0.0.1", port});
+  ASSERT_TRUE(firmware->ok()) << firmware->error();
+  EXPECT_TRUE(Eventually([&] { return state() == connection::State::kConnected; }, 10000ms));
+  stop.store(true);
+  runner.join();
+  ASSERT_EQ(summary.vehicles.size(), 1u);
+  EXPECT_EQ(summary.vehicles[0].connects, 2u);
+  EXPECT_EQ(summary.vehicles[0].reconnects, 1u);
+}
+
 TEST(BridgeNode, HardwareVehiclesComeFromTheSwarmFile) {
   const config::SwarmConfig swarm = config::ParseSwarmConfig(
       "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\nvehicles:\n"
