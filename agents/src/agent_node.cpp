@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
-#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -22,7 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPollSlice{20};
-constexpr std::size_t kMaxHeldSamples = 512;  // per topic, samples not yet listed
 constexpr double kLandSpeed_mps = 0.1;
 constexpr std::int64_t kStopHold_ns = 2'000'000'000;
 constexpr double kLandReached_m = 0.05;
@@ -30,7 +27,6 @@ constexpr double kLandReached_m = 0.05;
 }  // namespace
 
 void AgentOptions::Validate() const {
-  if (sample_timeout.count() <= 0) throw std::invalid_argument("sample_timeout: must be > 0 ms");
   if (telemetry_every_ticks < 1) throw std::invalid_argument("telemetry_every_ticks: must be >= 1");
   if (!(std::isfinite(idle_exit_s) && idle_exit_s >= 0))
     throw std::invalid_argument("idle_exit_s: must be >= 0");
@@ -56,6 +52,7 @@ struct AgentNode::Impl {
         id(opts.vehicle_id),
         fc(opts.flight),
         tick_topic(participant),
+        sensor_tick_topic(participant),
         mocap_topic(participant),
         imu_topic(participant),
         mission_topic(participant),
@@ -77,22 +74,33 @@ struct AgentNode::Impl {
         waitset(participant),
         mission_buffer(8),
         estop_buffer(8),
-        lockstep(opts.mode == dds::RunMode::kLockstep),
-        imu(sub, imu_topic, dds::TopicQos<sblimp_Imu>(opts.mode), 32,
-            [this](const sblimp_Imu& s, const dds_sample_info_t&) {
-              std::lock_guard<std::mutex> lock(mutex);
-              OnImuSample(s);
-            }),
-        mocap(sub, mocap_topic, dds::TopicQos<sblimp_MocapPose>(opts.mode), 16,
-              [this](const sblimp_MocapPose& s, const dds_sample_info_t&) {
-                std::lock_guard<std::mutex> lock(mutex);
-                OnMocapSample(s);
-              }),
-        ticks(sub, tick_topic, dds::TopicQos<sblimp_Tick>(opts.mode), 8,
-              [this](const sblimp_Tick& t, const dds_sample_info_t&) {
-                std::lock_guard<std::mutex> lock(mutex);
-                OnTickSample(t);
-              }) {
+        lockstep(opts.mode == dds::RunMode::kLockstep) {
+    // Lockstep: the world's SensorTick, one sample per tick with its
+    // samples inline. Real time (hardware, sblimp-mocap): the per-sample
+    // topics, fed as they arrive, and the Tick that steps.
+    if (lockstep) {
+      sensor_ticks.emplace(sub, sensor_tick_topic, dds::TopicQos<sblimp_SensorTick>(opts.mode), 8,
+                           [this](const sblimp_SensorTick& t, const dds_sample_info_t&) {
+                             std::lock_guard<std::mutex> lock(mutex);
+                             OnSensorTick(t);
+                           });
+    } else {
+      imu.emplace(sub, imu_topic, dds::TopicQos<sblimp_Imu>(opts.mode), 32,
+                  [this](const sblimp_Imu& s, const dds_sample_info_t&) {
+                    std::lock_guard<std::mutex> lock(mutex);
+                    OnImuSample(s);
+                  });
+      mocap.emplace(sub, mocap_topic, dds::TopicQos<sblimp_MocapPose>(opts.mode), 16,
+                    [this](const sblimp_MocapPose& s, const dds_sample_info_t&) {
+                      std::lock_guard<std::mutex> lock(mutex);
+                      OnMocapSample(s);
+                    });
+      ticks.emplace(sub, tick_topic, dds::TopicQos<sblimp_Tick>(opts.mode), 8,
+                    [this](const sblimp_Tick& t, const dds_sample_info_t&) {
+                      std::lock_guard<std::mutex> lock(mutex);
+                      OnTickSample(t);
+                    });
+    }
     waitset.attach(missions, 1);
     waitset.attach(estops, 2);
     if (opts.mission) file_order.emplace(MissionOrder{id, 0, *opts.mission, 0.0});
@@ -110,65 +118,60 @@ struct AgentNode::Impl {
     *newest = std::max(*newest, seq);
   }
 
-  // One IMU sample, on Cyclone's receive thread (mutex held): held for
-  // the tick that lists it (lockstep) or fed at once (real time).
+  // Real time: one IMU sample, on Cyclone's receive thread (mutex held),
+  // fed at once.
   void OnImuSample(const sblimp_Imu& s) {
     CheckSequence(s.header.seq, &last_imu_seq);
     core::ImuMeasurement m;
     Rejection why;
-    if (!FromImu(s, id, &m, &why)) {
-      Reject(why);
-      if (lockstep) bad_imu.push_back(s.header.seq);
-      return;
-    }
-    if (lockstep) {
-      held_imu.emplace(s.header.seq, m);
-      Trim(&held_imu);
-    } else {
-      (void)fc.OnImu(m);
-    }
+    if (FromImu(s, id, &m, &why)) (void)fc.OnImu(m);
+    else Reject(why);
   }
 
   void OnMocapSample(const sblimp_MocapPose& s) {
     CheckSequence(s.header.seq, &last_mocap_seq);
     core::PoseMeasurement m;
     Rejection why;
-    if (!FromMocapPose(s, id, &m, &why)) {
-      Reject(why);
-      if (lockstep) bad_mocap.push_back(s.header.seq);
-      return;
-    }
-    if (lockstep) {
-      held_mocap.emplace(s.header.seq, m);
-      Trim(&held_mocap);
-    } else {
-      (void)fc.OnMocap(m);
-    }
+    if (FromMocapPose(s, id, &m, &why)) (void)fc.OnMocap(m);
+    else Reject(why);
   }
 
-  // A tick: queued, and served at once when its samples are here (they
-  // were written before it and arrive on the same thread, so normally
-  // they are): the answer leaves from the receive thread, with no
-  // hand-off to another thread on the way.
+  // Real time: a tick is computed at once from what has arrived, and
+  // answered from the receive thread, with no hand-off on the way.
   void OnTickSample(const sblimp_Tick& t) {
     if (t.vehicle_id != id) {
       ++rejections.unknown_vehicle;
       return;
     }
-    PendingTick p;
-    p.index = t.tick_index;
-    p.t_ns = t.t_ns;
-    for (std::uint32_t i = 0; i < t.samples._length; ++i) {
-      const sblimp_SampleRef& r = t.samples._buffer[i];
-      // Read as bits: a garbage kind must not be loaded as the enum type.
-      std::int32_t kind = 0;
-      std::memcpy(&kind, &r.kind, sizeof kind);
-      if (kind == sblimp_SAMPLE_KIND_MOCAP_POSE) p.mocap.push_back(r.seq);
-      if (kind == sblimp_SAMPLE_KIND_IMU) p.imu.push_back(r.seq);
-    }
-    pending.push_back(std::move(p));
     last_tick_wall = Clock::now();
-    ServeTicks();
+    ServeTick(t.tick_index, t.t_ns);
+  }
+
+  // Lockstep: tick k and its samples in one sample, fed as the per-sample
+  // path fed them (IMU, then mocap) and served at once: nothing to wait for.
+  void OnSensorTick(const sblimp_SensorTick& t) {
+    if (t.vehicle_id != id) {
+      ++rejections.unknown_vehicle;
+      return;
+    }
+    for (std::uint32_t i = 0; i < t.imu._length; ++i) {
+      const sblimp_Imu& s = t.imu._buffer[i];
+      CheckSequence(s.header.seq, &last_imu_seq);
+      core::ImuMeasurement m;
+      Rejection why;
+      if (FromImu(s, id, &m, &why)) (void)fc.OnImu(m);
+      else Reject(why);
+    }
+    for (std::uint32_t i = 0; i < t.mocap._length; ++i) {
+      const sblimp_MocapPose& s = t.mocap._buffer[i];
+      CheckSequence(s.header.seq, &last_mocap_seq);
+      core::PoseMeasurement m;
+      Rejection why;
+      if (FromMocapPose(s, id, &m, &why)) (void)fc.OnMocap(m);
+      else Reject(why);
+    }
+    last_tick_wall = Clock::now();
+    ServeTick(t.tick_index, t.t_ns);
   }
 
   // Missions and e-stops (the main loop, mutex held).
@@ -195,73 +198,6 @@ struct AgentNode::Impl {
         if (e.engaged)
           spdlog::warn("vehicle {}: EMERGENCY STOP from {}: {}", id, e.issuer, e.reason);
       }
-  }
-
-  // Samples that no tick will list any more (older than the newest held
-  // beyond a bound) are dropped, so a stalled world cannot grow memory.
-  template <typename Map>
-  void Trim(Map* held) {
-    while (held->size() > kMaxHeldSamples) {
-      held->erase(held->begin());
-      ++rejections.stale_input;
-    }
-  }
-
-  struct PendingTick {
-    std::uint64_t index = 0;
-    std::int64_t t_ns = 0;
-    std::vector<std::uint64_t> mocap, imu;
-    bool waiting = false;
-    Clock::time_point since;
-  };
-
-  template <typename Map>
-  static bool Holds(const Map& held, const std::vector<std::uint64_t>& seqs,
-                    const std::vector<std::uint64_t>& bad) {
-    for (std::uint64_t s : seqs)
-      if (!held.count(s) && std::find(bad.begin(), bad.end(), s) == bad.end()) return false;
-    return true;
-  }
-
-  // Feeds the listed samples (and drops the held ones they supersede).
-  template <typename Map, typename Feed>
-  void FeedListed(Map* held, const std::vector<std::uint64_t>& seqs, Feed feed) {
-    for (std::uint64_t s : seqs) {
-      const auto it = held->find(s);
-      if (it == held->end()) continue;
-      feed(it->second);
-    }
-    if (!seqs.empty()) {
-      const std::uint64_t newest = *std::max_element(seqs.begin(), seqs.end());
-      held->erase(held->begin(), held->upper_bound(newest));
-    }
-  }
-
-  void ServeTicks() {
-    while (!pending.empty()) {
-      PendingTick& p = pending.front();
-      if (lockstep) {
-        const bool complete = Holds(held_imu, p.imu, bad_imu) && Holds(held_mocap, p.mocap, bad_mocap);
-        if (!complete) {
-          if (!p.waiting) {
-            p.waiting = true;
-            p.since = Clock::now();
-          }
-          if (Clock::now() - p.since < options.sample_timeout) return;
-          std::int64_t missing = 0;
-          for (std::uint64_t s : p.imu) missing += !held_imu.count(s);
-          for (std::uint64_t s : p.mocap) missing += !held_mocap.count(s);
-          summary.missing_samples += missing;
-          rejections.sequence_gap += static_cast<std::uint32_t>(missing);
-        }
-        FeedListed(&held_imu, p.imu, [&](const core::ImuMeasurement& m) { (void)fc.OnImu(m); });
-        FeedListed(&held_mocap, p.mocap, [&](const core::PoseMeasurement& m) { (void)fc.OnMocap(m); });
-        bad_imu.clear();
-        bad_mocap.clear();
-      }
-      ServeTick(p.index, p.t_ns);
-      pending.pop_front();
-    }
   }
 
   void ApplyOrder(const MissionOrder& order, std::int64_t t_ns) {
@@ -376,6 +312,7 @@ struct AgentNode::Impl {
   std::uint16_t id;
   core::FlightComputer fc;
   dds::Topic<sblimp_Tick> tick_topic;
+  dds::Topic<sblimp_SensorTick> sensor_tick_topic;
   dds::Topic<sblimp_MocapPose> mocap_topic;
   dds::Topic<sblimp_Imu> imu_topic;
   dds::Topic<sblimp_Mission> mission_topic;
@@ -398,10 +335,6 @@ struct AgentNode::Impl {
   dds::SampleBuffer<sblimp_Mission> mission_buffer;
   dds::SampleBuffer<sblimp_EmergencyStop> estop_buffer;
 
-  std::map<std::uint64_t, core::ImuMeasurement> held_imu;
-  std::map<std::uint64_t, core::PoseMeasurement> held_mocap;
-  std::vector<std::uint64_t> bad_imu, bad_mocap;  // listed seqs refused at the seam
-  std::deque<PendingTick> pending;
   std::uint64_t last_imu_seq = 0, last_mocap_seq = 0;
   sblimp_RejectionCounters rejections{};
   // Orders to apply at the next tick: the swarm file's, then a live one.
@@ -419,9 +352,10 @@ struct AgentNode::Impl {
   std::mutex mutex;
   // Push readers, declared last so they go first (dds_delete waits for a
   // running callback, which uses the members above).
-  dds::ListenerReader<sblimp_Imu> imu;
-  dds::ListenerReader<sblimp_MocapPose> mocap;
-  dds::ListenerReader<sblimp_Tick> ticks;
+  std::optional<dds::ListenerReader<sblimp_Imu>> imu;
+  std::optional<dds::ListenerReader<sblimp_MocapPose>> mocap;
+  std::optional<dds::ListenerReader<sblimp_Tick>> ticks;
+  std::optional<dds::ListenerReader<sblimp_SensorTick>> sensor_ticks;
 };
 
 AgentNode::AgentNode(const dds::Participant& participant, const AgentOptions& options)
@@ -439,13 +373,13 @@ AgentRunSummary AgentNode::Run(const std::atomic<bool>& stop) {
     m.waitset.wait(kPollSlice);
     std::lock_guard<std::mutex> lock(m.mutex);
     m.DrainOrders();
-    m.ServeTicks();  // a tick whose samples timed out, or orders to apply
     if (m.options.idle_exit_s > 0 && m.summary.ticks > 0 &&
         Clock::now() - m.last_tick_wall > std::chrono::duration<double>(m.options.idle_exit_s))
       break;
   }
   std::lock_guard<std::mutex> lock(m.mutex);
   m.WriteStatus(false, m.summary.last_tick, m.last.supervisor.last_transition_ns);
+  m.summary.missing_samples = m.rejections.sequence_gap;
   m.summary.final_state = core::ToString(m.last.supervisor.state);
   return m.summary;
 }

@@ -64,6 +64,7 @@ void SimNodeOptions::Validate() const {
 struct VehicleLink {
   VehicleLink(const dds::Participant& p, std::uint16_t vehicle_id, dds::RunMode mode,
               const dds::Topic<sblimp_Tick>& tick_topic,
+              const dds::Topic<sblimp_SensorTick>& sensor_tick_topic,
               const dds::Topic<sblimp_MocapPose>& mocap_topic,
               const dds::Topic<sblimp_Imu>& imu_topic,
               const dds::Topic<sblimp_GroundTruth>& truth_topic,
@@ -71,6 +72,7 @@ struct VehicleLink {
       : id(vehicle_id),
         publisher(p, dds::VehiclePartition(vehicle_id)),
         tick(publisher, tick_topic, dds::TopicQos<sblimp_Tick>(mode)),
+        sensor_tick(publisher, sensor_tick_topic, dds::TopicQos<sblimp_SensorTick>(mode)),
         mocap(publisher, mocap_topic, dds::TopicQos<sblimp_MocapPose>(mode)),
         imu(publisher, imu_topic, dds::TopicQos<sblimp_Imu>(mode)),
         truth(publisher, truth_topic, dds::TopicQos<sblimp_GroundTruth>(mode)),
@@ -78,11 +80,15 @@ struct VehicleLink {
   std::uint16_t id;
   dds::Publisher publisher;
   dds::Writer<sblimp_Tick> tick;
+  dds::Writer<sblimp_SensorTick> sensor_tick;
   dds::Writer<sblimp_MocapPose> mocap;
   dds::Writer<sblimp_Imu> imu;
   dds::Writer<sblimp_GroundTruth> truth;
   dds::Writer<sblimp_ContactEvent> contact;
   std::array<sblimp_SampleRef, sblimp_MAX_SAMPLES_PER_TICK> refs{};
+  // This tick's samples again, for the SensorTick (seqs as written).
+  std::array<sblimp_MocapPose, sblimp_MAX_SAMPLES_PER_TICK> tick_mocap{};
+  std::array<sblimp_Imu, sblimp_MAX_SAMPLES_PER_TICK> tick_imu{};
   bool ready = false;
   bool answered = false;      // this tick
   bool has_command = false;   // a fresh command to apply this tick
@@ -101,6 +107,7 @@ struct SimNode::Impl {
         options(opts),
         mode(RunModeOf(opts.mode)),
         tick_topic(participant),
+        sensor_tick_topic(participant),
         mocap_topic(participant),
         imu_topic(participant),
         truth_topic(participant),
@@ -124,7 +131,7 @@ struct SimNode::Impl {
     vehicles.reserve(sim.num_vehicles());
     for (std::size_t i = 0; i < sim.num_vehicles(); ++i) {
       vehicles.emplace_back(participant, static_cast<std::uint16_t>(sim.id(i)), mode, tick_topic,
-                            mocap_topic, imu_topic, truth_topic, contact_topic);
+                            sensor_tick_topic, mocap_topic, imu_topic, truth_topic, contact_topic);
       vehicles.back().summary.id = static_cast<std::uint16_t>(sim.id(i));
     }
   }
@@ -149,9 +156,10 @@ struct SimNode::Impl {
       VehicleLink& v = vehicles[i];
       const physics::VehicleTickOutputs& out = sim.outputs(i);
       v.published_at = Clock::now();
-      std::uint32_t n = 0;
+      std::uint32_t n = 0, n_mocap = 0, n_imu = 0;
       for (const physics::MocapSample& m : out.mocap) {
-        sblimp_MocapPose s{};
+        sblimp_MocapPose& s = v.tick_mocap[n_mocap++];
+        s = sblimp_MocapPose{};
         ToMocapPose(v.id, m, &s);
         v.mocap.write(s);
         v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_MOCAP_POSE, s.header.seq};
@@ -161,7 +169,8 @@ struct SimNode::Impl {
           v.firmware->OnImu(m);
           continue;
         }
-        sblimp_Imu s{};
+        sblimp_Imu& s = v.tick_imu[n_imu++];
+        s = sblimp_Imu{};
         ToImu(v.id, m, &s);
         v.imu.write(s);
         v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_IMU, s.header.seq};
@@ -179,12 +188,22 @@ struct SimNode::Impl {
       tick.dt_ns = sim.tick_ns();
       dds::BorrowSequence(tick.samples, v.refs.data(), n);
       v.tick.write(tick);
+      sblimp_SensorTick bundle{};
+      bundle.header.stamp_ns = t;
+      bundle.vehicle_id = v.id;
+      bundle.tick_index = tick.tick_index;
+      bundle.t_ns = t;
+      bundle.dt_ns = tick.dt_ns;
+      dds::BorrowSequence(bundle.mocap, v.tick_mocap.data(), n_mocap);
+      dds::BorrowSequence(bundle.imu, v.tick_imu.data(), n_imu);
+      v.sensor_tick.write(bundle);
       v.answered = false;
       if (!options.write_batching) continue;
       v.mocap.flush();
       v.imu.flush();
       v.truth.flush();
       v.tick.flush();
+      v.sensor_tick.flush();
     }
     // Each contact once per blimp in it, with one id for the event.
     for (const physics::ContactEvent& c : sim.contacts()) {
@@ -383,6 +402,7 @@ struct SimNode::Impl {
   SimNodeOptions options;
   dds::RunMode mode;
   dds::Topic<sblimp_Tick> tick_topic;
+  dds::Topic<sblimp_SensorTick> sensor_tick_topic;
   dds::Topic<sblimp_MocapPose> mocap_topic;
   dds::Topic<sblimp_Imu> imu_topic;
   dds::Topic<sblimp_GroundTruth> truth_topic;
@@ -458,6 +478,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
   m.PublishStatus(rtf(), true);
   for (auto& v : m.vehicles) {
     v.tick.flush();
+    v.sensor_tick.flush();
     v.truth.flush();
   }
 

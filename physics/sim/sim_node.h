@@ -15,7 +15,9 @@
 ///      the ground truth at t_k and the contacts that began, then
 ///      Tick{k, t_k, dt, samples}, listing the MocapPose, Imu and
 ///      GroundTruth samples by Header.seq (contacts are not listed: no
-///      agent waits for them);
+///      agent waits for them), then SensorTick{k, the same MocapPose and
+///      Imu samples inline}: what a lockstep agent reads, one delivery per
+///      tick instead of one per sensor reading;
 ///   2. lockstep: wait until every ready vehicle has answered
 ///      RotorCommand{tick = k}, or until tick_timeout of wall-clock time,
 ///      counted as a miss per vehicle that did not answer (its last command

@@ -3,22 +3,23 @@
 /// AgentNode: sblimp-agent's DDS shell around core::FlightComputer, one per
 /// blimp, one DDS participant per process.
 ///
-/// Reads, in its vehicle's partition "v<id>": Tick, MocapPose, Imu,
-/// Mission; in "swarm": EmergencyStop. Writes, in "v<id>": RotorCommand
-/// (the answer to each tick), VelocitySetpoint and FullStateSetpoint (what
-/// hardware with the SBlimp controller on board takes, and the reference a
-/// recorder scores against), StateEstimate and VehicleStatus (latched; its
-/// `ready` flag is the lockstep announcement).
+/// Reads, in its vehicle's partition "v<id>": SensorTick (lockstep) or
+/// Tick, MocapPose and Imu (real time), and Mission; in "swarm":
+/// EmergencyStop. Writes, in "v<id>": RotorCommand (the answer to each
+/// tick; none for a vehicle behind the bridge), VelocitySetpoint and
+/// FullStateSetpoint (what hardware with the SBlimp controller on board
+/// takes, and the reference a recorder scores against), StateEstimate and
+/// VehicleStatus (latched; its `ready` flag is the lockstep announcement).
 ///
 /// One tick k (the per-tick function is core::FlightComputer::Tick; this
 /// shell only moves samples):
-///   lockstep: wait until every MocapPose and Imu the tick lists is held
-///   (up to sample_timeout of wall time; what is still missing then is
-///   counted as a sequence gap), feed exactly those to the estimator (IMU
-///   first, in order; poses are rewound to their capture time inside),
-///   apply a mission or e-stop that arrived, Tick(t_k), answer
-///   RotorCommand{tick = k}, then the telemetry.
-///   real time: samples are fed as they arrive and every tick is computed
+///   lockstep: the world's SensorTick carries tick k with exactly its
+///   MocapPose and Imu samples; they are fed to the estimator (IMU first,
+///   in order; poses are rewound to their capture time inside), a mission
+///   or e-stop that arrived is applied, Tick(t_k), RotorCommand{tick = k},
+///   then the telemetry. Gaps in the samples' Header.seq are counted.
+///   real time (sblimp-sim in real time, or sblimp-mocap's Tick for a real
+///   vehicle): samples are fed as they arrive and every Tick is computed
 ///   at once from what is there.
 /// Missions: the swarm file's mission starts at t = 0; a live Mission with
 /// a mission_id above the current one replaces it from the tick it is
@@ -26,16 +27,13 @@
 /// and then stops the motors; stop holds where the blimp is for 2 s, then
 /// stops them. A mission after an e-stop was released resets the
 /// supervisor and flies.
-/// Threads: Tick, MocapPose and Imu arrive on listeners (Cyclone's receive
-/// thread); a tick whose listed samples are held is computed and answered
-/// right there, with no hand-off to another thread. The main loop (20 ms)
-/// takes missions and e-stops and serves a tick whose samples timed out.
+/// Threads: ticks and samples arrive on listeners (Cyclone's receive
+/// thread); a tick is computed and answered right there, with no hand-off
+/// to another thread. The main loop (20 ms) takes missions and e-stops.
 /// One mutex guards the flight computer and the bookkeeping.
 /// Rejections at the seam (wrong vehicle, non-finite, untracked pose,
 /// gaps, stale missions) are counted in VehicleStatus.rejections, never
-/// fatal. The flight computer allocates nothing per tick; this shell still
-/// does (map nodes for held samples, a vector per pending tick), which a
-/// fixed pool would remove.
+/// fatal. Neither the flight computer nor this shell allocates per tick.
 
 #include <atomic>
 #include <chrono>
@@ -58,8 +56,6 @@ struct AgentOptions {
   /// means its mission is `land`.
   std::optional<core::TrajectorySpec> mission;
   bool land_at_start = false;
-  /// [ms] lockstep: wall-clock wait for a tick's listed samples, > 0.
-  std::chrono::milliseconds sample_timeout{500};
   /// [ticks] StateEstimate and setpoints every this many ticks, >= 1
   /// (RotorCommand is every tick).
   int telemetry_every_ticks = 1;
@@ -78,7 +74,7 @@ struct AgentOptions {
 struct AgentRunSummary {
   std::uint64_t ticks = 0;
   std::uint64_t last_tick = 0;
-  std::int64_t missing_samples = 0;  ///< listed but never arrived (lockstep)
+  std::int64_t missing_samples = 0;  ///< lost on the way: gaps in the samples' Header.seq
   std::int64_t rejected_samples = 0;
   std::int64_t missions_applied = 0;
   std::int64_t missions_rejected = 0;

@@ -28,6 +28,7 @@ struct TopicTraits;
   }
 
 SBLIMP_DDS_TOPIC(Tick, kSensor);
+SBLIMP_DDS_TOPIC(SensorTick, kSensor);
 SBLIMP_DDS_TOPIC(MocapPose, kSensor);
 SBLIMP_DDS_TOPIC(Imu, kSensor);
 SBLIMP_DDS_TOPIC(GroundTruth, kSensor);
