@@ -177,7 +177,7 @@ struct Mailbox {
   std::optional<sblimp_FullStateSetpoint> full_state;
   std::int64_t setpoint_arrival_ns = 0;  // steady
   std::optional<sblimp_MocapPose> pose;
-  std::uint64_t poses_dropped = 0;  // overwritten before the link thread took them
+  std::uint64_t poses_superseded = 0;  // replaced by a newer pose before the link thread took them
   std::optional<AgentIntent> intent;
   ClockOffset clock;
 };
@@ -319,7 +319,7 @@ struct BridgeNode::Impl {
           if (s.vehicle_id != route->spec.id) return;
           {
             std::lock_guard<std::mutex> lock(route->mutex);
-            if (route->box.pose) ++route->box.poses_dropped;
+            if (route->box.pose) ++route->box.poses_superseded;
             route->box.pose = s;
             route->box.clock.Observe(s.header.stamp_ns, RealtimeNs());
           }
@@ -590,6 +590,10 @@ BridgeRunSummary BridgeNode::Run(const std::atomic<bool>& stop, double duration_
     BridgeVehicleSummary v = route->summary;
     v.state = connection::ToString(s.state);
     v.reason = s.reason;
+    {
+      std::lock_guard<std::mutex> lock(route->mutex);
+      v.poses_superseded = route->box.poses_superseded;
+    }
     v.protocol_version = s.protocol_version;
     v.connects = s.counters.connects;
     v.reconnects = s.counters.reconnects;
@@ -663,7 +667,8 @@ std::string BridgeRunSummary::Json() const {
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
       << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops
       << ", \"poses_forwarded\": " << v.poses_forwarded
-      << ", \"poses_untracked\": " << v.poses_untracked << ", \"imu\": " << v.imu
+      << ", \"poses_untracked\": " << v.poses_untracked
+      << ", \"poses_superseded\": " << v.poses_superseded << ", \"imu\": " << v.imu
       << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries
       << ", \"decode_errors\": " << v.decode_errors
       << ", \"health_warnings\": " << v.health_warnings << ", \"ack_rate\": " << v.ack_rate

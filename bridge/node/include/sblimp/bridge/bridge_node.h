@@ -120,6 +120,9 @@ struct BridgeVehicleSummary {
   std::uint64_t stops = 0, emergency_stops = 0;
   std::uint64_t idle_stops = 0;  ///< Stops sent to hold off the firmware's idle power-off
   std::uint64_t poses_forwarded = 0, poses_untracked = 0;
+  /// Poses replaced by a newer one before the link thread sent them: only
+  /// the newest goes up (mocap faster than the link thread's pass).
+  std::uint64_t poses_superseded = 0;
   std::uint64_t imu = 0, estimates = 0, batteries = 0;
   std::uint64_t decode_errors = 0;
   std::uint64_t health_warnings = 0;  ///< seconds the link was unhealthy (radio: ack < 90%, > 10 ms)
