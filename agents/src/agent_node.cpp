@@ -73,12 +73,11 @@ struct AgentNode::Impl {
         status(pub, status_topic, dds::TopicQos<sblimp_VehicleStatus>(opts.mode)),
         waitset(participant),
         mission_buffer(8),
-        estop_buffer(8),
-        lockstep(opts.mode == dds::RunMode::kLockstep) {
+        estop_buffer(8) {
     // Lockstep: the world's SensorTick, one sample per tick with its
     // samples inline. Real time (hardware, sblimp-mocap): the per-sample
     // topics, fed as they arrive, and the Tick that steps.
-    if (lockstep) {
+    if (opts.mode == dds::RunMode::kLockstep) {
       sensor_ticks.emplace(sub, sensor_tick_topic, dds::TopicQos<sblimp_SensorTick>(opts.mode), 8,
                            [this](const sblimp_SensorTick& t, const dds_sample_info_t&) {
                              std::lock_guard<std::mutex> lock(mutex);
@@ -347,7 +346,6 @@ struct AgentNode::Impl {
   core::FlightComputerOutput last;
   Clock::time_point last_tick_wall = Clock::now();
   AgentRunSummary summary;
-  bool lockstep;
   // Guards everything above against the listeners' receive thread.
   std::mutex mutex;
   // Push readers, declared last so they go first (dds_delete waits for a
