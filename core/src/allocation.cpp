@@ -13,20 +13,22 @@ constexpr double kNullEps = 1e-12;
 
 // The largest s in [0, 1] for which some lambda keeps every rotor inside
 // [lo, hi]:  lo <= fixed_i + s scaled_i + lambda n_i <= hi.
-// Rotors with n_i = 0 bound s directly. Each rotor with n_i != 0 bounds
-// lambda from below by L_i(s) and from above by U_i(s), lines in s; lambda
-// exists iff g(s) = min_j U_j(s) - max_i L_i(s) >= 0. g is concave and
-// piecewise linear, so Newton from the right end lands on its root in a few
-// exact steps (each tangent lies above g). Returns false when no s in [0, 1]
-// is feasible; on success *lambda_lo..*lambda_hi is the lambda interval at s.
+// Rotors with n_i = 0 (n_inv_i = 0) bound s directly and lambda not at all
+// (their bounds are -inf and +inf). Each rotor with n_i != 0 bounds lambda
+// from below by L_i(s) and from above by U_i(s), lines in s; lambda exists
+// iff g(s) = min_j U_j(s) - max_i L_i(s) >= 0. g is concave and piecewise
+// linear, so Newton from the right end lands on its root in a few exact
+// steps (each tangent lies above g). Returns false when no s in [0, 1] is
+// feasible; on success *lambda_lo..*lambda_hi is the lambda interval at s.
+// n_inv = 1 / n comes precomputed (n is the frame's constant null
+// direction), so the search divides only in its Newton steps.
 template <int N>
 bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
                       const Eigen::Matrix<double, N, 1>& scaled,
-                      const Eigen::Matrix<double, N, 1>& n, double lo, double hi, double* s_out,
-                      double* lambda_lo, double* lambda_hi) {
+                      const Eigen::Matrix<double, N, 1>& n_inv, double lo, double hi,
+                      double* s_out, double* lambda_lo, double* lambda_hi) {
   double s_min = 0, s_max = 1;
   double A[N], C[N], slope[N];                // L_i = A_i + slope_i s, U_i = C_i + slope_i s
-  int m = 0;                                  // rotors with a null-space component
   auto bound_s = [&](double k, double rhs) {  // k s <= rhs
     if (k > kNullEps)
       s_max = std::min(s_max, rhs / k);
@@ -36,27 +38,27 @@ bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
       s_min = kInf;  // 0 <= rhs violated for every s
   };
   for (int i = 0; i < N; ++i) {
-    if (std::abs(n[i]) > kNullEps) {
-      const double inv = 1.0 / n[i];
+    const double inv = n_inv[i];
+    if (inv != 0) {
       const double to_lo = (lo - fixed[i]) * inv, to_hi = (hi - fixed[i]) * inv;
-      A[m] = n[i] > 0 ? to_lo : to_hi;
-      C[m] = n[i] > 0 ? to_hi : to_lo;
-      slope[m] = -scaled[i] * inv;
-      ++m;
+      A[i] = inv > 0 ? to_lo : to_hi;
+      C[i] = inv > 0 ? to_hi : to_lo;
+      slope[i] = -scaled[i] * inv;
     } else {
-      bound_s(scaled[i], hi - fixed[i]);   // fixed + s scaled <= hi
-      bound_s(-scaled[i], fixed[i] - lo);  // fixed + s scaled >= lo
+      A[i] = -kInf, C[i] = kInf, slope[i] = 0;  // never the tightest
+      bound_s(scaled[i], hi - fixed[i]);          // fixed + s scaled <= hi
+      bound_s(-scaled[i], fixed[i] - lo);         // fixed + s scaled >= lo
     }
   }
   if (!(s_min <= s_max + 1e-12)) return false;
   double s = std::max(s_max, 0.0);
-  double l_lo = -kInf, l_hi = kInf;
-  for (int iter = 0; m > 0; ++iter) {
+  double l_lo, l_hi;
+  for (int iter = 0;; ++iter) {
     // The tightest bounds and their slopes, selected without branches.
     l_lo = A[0] + slope[0] * s;
     l_hi = C[0] + slope[0] * s;
     double slope_lo = slope[0], slope_hi = slope[0];
-    for (int i = 1; i < m; ++i) {
+    for (int i = 1; i < N; ++i) {
       const double L = A[i] + slope[i] * s, U = C[i] + slope[i] * s;
       const bool tighter_lo = L > l_lo, tighter_hi = U < l_hi;
       l_lo = tighter_lo ? L : l_lo;
@@ -94,7 +96,8 @@ void FillReport(const Eigen::Matrix<double, N, 1>& demanded, double lo, double h
 // The shared priority pipeline: u = beta u_v + alpha u_h + lambda n.
 template <int N>
 void Prioritize(const Eigen::Matrix<double, N, 1>& u_v, const Eigen::Matrix<double, N, 1>& u_h,
-                const Eigen::Matrix<double, N, 1>& n, double lambda_wanted, double lo, double hi,
+                const Eigen::Matrix<double, N, 1>& n, const Eigen::Matrix<double, N, 1>& n_inv,
+                double lambda_wanted, double lo, double hi,
                 AllocationPolicy policy, Eigen::Matrix<double, N, 1>* u, SaturationReport<N>* r) {
   using Vec = Eigen::Matrix<double, N, 1>;
   const Vec demanded = u_v + u_h + lambda_wanted * n;
@@ -115,7 +118,7 @@ void Prioritize(const Eigen::Matrix<double, N, 1>& u_v, const Eigen::Matrix<doub
   // 1. Keep the whole force, yaw giving way within the null space, and
   // 2. failing that, keep the vertical force and scale the horizontal one:
   // one search, since s = 1 is exactly case 1.
-  if (MaxFeasibleScale<N>(u_v, u_h, n, lo, hi, &s, &l_lo, &l_hi)) {
+  if (MaxFeasibleScale<N>(u_v, u_h, n_inv, lo, hi, &s, &l_lo, &l_hi)) {
     const double lambda = std::clamp(lambda_wanted, l_lo, l_hi);
     *u = u_v + s * u_h + lambda * n;
     r->horizontal_scale = s;
@@ -124,7 +127,7 @@ void Prioritize(const Eigen::Matrix<double, N, 1>& u_v, const Eigen::Matrix<doub
   }
   r->horizontal_scale = 0;
   // 3. Scale the vertical force too.
-  if (MaxFeasibleScale<N>(Vec::Zero(), u_v, n, lo, hi, &s, &l_lo, &l_hi)) {
+  if (MaxFeasibleScale<N>(Vec::Zero(), u_v, n_inv, lo, hi, &s, &l_lo, &l_hi)) {
     const double lambda = std::clamp(lambda_wanted, l_lo, l_hi);
     *u = s * u_v + lambda * n;
     r->vertical_scale = s;
@@ -282,6 +285,11 @@ XFrameAllocation MakeXFrameAllocation(const XFrameGeometry& g) {
       a.force_full_rank
           ? Eigen::Matrix<double, 4, 3>(A_f.transpose() * (A_f * A_f.transpose()).inverse())
           : Eigen::Matrix<double, 4, 3>::Zero();
+  // A_ctrl_inv [f; 0] is its left three columns times f (the same sums,
+  // without the + 0 tau_z term).
+  a.A_force_inv = a.invertible ? Eigen::Matrix<double, 4, 3>(a.A_ctrl_inv.leftCols<3>()) : a.A_f_pinv;
+  for (int i = 0; i < 4; ++i)
+    a.null_f_inv[i] = std::abs(a.null_f[i]) > kNullEps ? 1.0 / a.null_f[i] : 0.0;
   return a;
 }
 
@@ -296,20 +304,11 @@ Status AllocateXFrame(const XFrameAllocation& alloc, const VehicleRotors& limits
   // Zero-yaw solutions for each part; yaw is carried by the null direction,
   // so giving it up never disturbs the force. Without yaw authority the null
   // direction is still free to move, to fit the limits.
-  Eigen::Vector4d u_h, u_v;
-  if (alloc.invertible) {
-    Eigen::Vector4d wrench = Eigen::Vector4d::Zero();
-    wrench.head<3>() = f_B_horizontal_N;
-    u_h = alloc.A_ctrl_inv * wrench;
-    wrench.head<3>() = f_B_vertical_N;
-    u_v = alloc.A_ctrl_inv * wrench;
-  } else {
-    u_h = alloc.A_f_pinv * f_B_horizontal_N;
-    u_v = alloc.A_f_pinv * f_B_vertical_N;
-  }
+  const Eigen::Vector4d u_h = alloc.A_force_inv * f_B_horizontal_N;
+  const Eigen::Vector4d u_v = alloc.A_force_inv * f_B_vertical_N;
   const double lambda = alloc.invertible ? tau_z_Nm / alloc.yaw_per_null_Nm : 0.0;
-  Prioritize<4>(u_v, u_h, alloc.null_f, lambda, limits.u_min_N, limits.u_max_N, policy, u_N,
-                report);
+  Prioritize<4>(u_v, u_h, alloc.null_f, alloc.null_f_inv, lambda, limits.u_min_N, limits.u_max_N,
+                policy, u_N, report);
   return Status::Ok();
 }
 

@@ -99,8 +99,12 @@ Status VelocityController::Update(const RigidBodyState& x, const VelocitySetpoin
   const double tau_z = p.gains.k_yaw_Nmprad * WrapAngle(sp.yaw_rad - yaw) +
                        p.gains.k_yaw_rate_Nmsprad * (sp.yaw_rate_radps - yaw_rate);
 
-  const Status s = AllocateXFrame(alloc_, p.rotors, p.allocation, R_WB.transpose() * f_h_W,
-                                  R_WB.transpose() * f_v_W, tau_z, &out->u_N, &out->saturation);
+  // R_BW f for the horizontal and vertical parts, without the products by
+  // their zero components (the same sums otherwise).
+  const Eigen::Vector3d f_h_B = R_WB.topRows<2>().transpose() * f_h_W.head<2>();
+  const Eigen::Vector3d f_v_B = R_WB.row(2).transpose() * f_v_W.z();
+  const Status s = AllocateXFrame(alloc_, p.rotors, p.allocation, f_h_B, f_v_B, tau_z, &out->u_N,
+                                  &out->saturation);
   if (s) {
     out->f_W_N = f_h_W + f_v_W;
     out->tau_z_Nm = tau_z;
