@@ -7,8 +7,7 @@ namespace sblimp::core {
 
 void PlanarFlight::set_state(const PlanarState& x) {
   x_ = x;
-  cos_theta_ = std::cos(x.theta_rad);
-  sin_theta_ = std::sin(x.theta_rad);
+  cos_sin_theta_ = Eigen::Vector2d(std::cos(x.theta_rad), std::sin(x.theta_rad));
   steps_since_sincos_ = 0;
 }
 

@@ -165,13 +165,17 @@ class CircleRuns4 {
  private:
   [[gnu::always_inline]] void Step(long n) {
     const A c = cos_th_, s = sin_th_;
+    // The attitude's matrices A_f^-1 R_BW and R_WB A_f, as PlanarFlight::Step.
+    const A g00 = ai00_ * c - ai01_ * s, g01 = ai00_ * s + ai01_ * c;
+    const A g10 = ai10_ * c - ai11_ * s, g11 = ai10_ * s + ai11_ * c;
+    const A p00 = c * af00_ - s * af10_, p01 = c * af01_ - s * af11_;
+    const A p10 = s * af00_ + c * af10_, p11 = s * af01_ + c * af11_;
     // Controller, as PlanarFlight::Step.
     const A vdx = -v_ * ref_s_, vdz = v_ * ref_c_;
     const A fx = kx_ * (vdx - vx_);
     const A fz = weight_ + kz_ * (vdz - vz_);
-    const A b0 = c * fx + s * fz, b1 = -s * fx + c * fz;
-    A u0 = ai00_ * b0 + ai01_ * b1;
-    A u1 = ai10_ * b0 + ai11_ * b1;
+    A u0 = g00 * fx + g01 * fz;
+    A u1 = g10 * fx + g11 * fz;
     const A dmin = u1.min(u0), dmax = u0.max(u1);  // std::min/max's operand order
     min_demand_ = dmin.min(min_demand_);
     max_demand_ = max_demand_.max(dmax);
@@ -187,24 +191,23 @@ class CircleRuns4 {
           first_below_[k] = below[k];
           first_above_[k] = above[k];
         }
-        const Eigen::Matrix2d Ai{{ai00_[k], ai01_[k]}, {ai10_[k], ai11_[k]}};
-        const Eigen::Vector2d u = LimitTwoRotors(
-            Ai * Eigen::Vector2d(c[k] * fx[k], -s[k] * fx[k]),
-            Ai * Eigen::Vector2d(s[k] * fz[k], c[k] * fz[k]), limits_[k], policy_[k]);
+        const Eigen::Vector2d u = LimitTwoRotors(Eigen::Vector2d(g00[k] * fx[k], g10[k] * fx[k]),
+                                                 Eigen::Vector2d(g01[k] * fz[k], g11[k] * fz[k]),
+                                                 limits_[k], policy_[k]);
         u0[k] = u[0];
         u1[k] = u[1];
       }
     }
     // Plant, as PlanarFlight::Step.
-    const A tb0 = af00_ * u0 + af01_ * u1, tb1 = af10_ * u0 + af11_ * u1;
-    const A twx = c * tb0 - s * tb1, twz = s * tb0 + c * tb1;
-    const A ax = (twx - drag_x_ * vx_) * inv_m_;
-    const A az = (twz - drag_z_ * vz_ - weight_) * inv_m_;
+    const A twx = p00 * u0 + p01 * u1, twz = p10 * u0 + p11 * u1;
+    const A dt_per_m = dt_ * inv_m_;
+    const A dvx = dt_per_m * (twx - drag_x_ * vx_);
+    const A dvz = dt_per_m * (twz - (drag_z_ * vz_ + weight_));
     const A th_ddot = (-drag_tau_ * th_dot_ - arm_ * s + (at0_ * u0 + at1_ * u1)) * inv_J_;
     x_ += dt_ * vx_;
     z_ += dt_ * vz_;
-    vx_ += dt_ * ax;
-    vz_ += dt_ * az;
+    vx_ += dvx;
+    vz_ += dvz;
     const A d = dt_ * th_dot_;
     th_ += d;
     th_dot_ += dt_ * th_ddot;

@@ -69,7 +69,11 @@ class PlanarFlight {
   PlanarParams params_;
   PlanarAllocation alloc_;
   PlanarState x_;
-  double cos_theta_ = 1, sin_theta_ = 0;  // of x_.theta_rad
+  // cos and sin of x_.theta_rad, stored together each step. Step reads them
+  // as scalars and works by columns: when GCC instead packed them with the
+  // neighbouring members into 16-byte loads, those loads could not be
+  // forwarded from the last step's stores (about 4 ns a step).
+  Eigen::Vector2d cos_sin_theta_{1, 0};
   unsigned steps_since_sincos_ = 0;
   // Folded constants.
   double net_weight_N_;     // m g - f_b
@@ -82,34 +86,46 @@ inline Status PlanarFlight::Step(const Eigen::Vector2d& v_d, double dt_s, StepRe
   SBLIMP_REQUIRE_FINITE(v_d, "v_d_W_mps");
   if (!(dt_s > 0) || !std::isfinite(dt_s)) return Status::Reject("dt_s", "must be finite and > 0");
   const auto& p = params_;
-  const double c = cos_theta_, s = sin_theta_;
+  const double c = cos_sin_theta_[0], s = cos_sin_theta_[1];
+  // The attitude's matrices by column: A_f^-1 R_BW (thrusts per newton of
+  // world force x, z) and R_WB A_f (world force per newton of thrust 1, 2).
+  // They depend on the attitude only, so they are ready before this step's
+  // velocity is, and the velocity's path through the step (the chain one
+  // step waits on) is two 2x2 products.
+  const Eigen::Matrix2d& Ai = alloc_.A_f_inv;
+  const Eigen::Matrix2d& Af = alloc_.A_f;
+  const Eigen::Vector2d u_per_fx = Ai.col(0) * c - Ai.col(1) * s;
+  const Eigen::Vector2d u_per_fz = Ai.col(0) * s + Ai.col(1) * c;
+  auto to_world = [c, s](const Eigen::Vector2d& b_B) -> Eigen::Vector2d {  // R_WB b
+    return c * b_B + s * Eigen::Vector2d(-b_B.y(), b_B.x());
+  };
+  const Eigen::Vector2d f_W_per_u1 = to_world(Af.col(0)), f_W_per_u2 = to_world(Af.col(1));
 
-  // Controller (eq. u with w = K_v (v_d - v) / m): the world force, R_BW,
-  // then A_f^-1.
+  // Controller (eq. u with w = K_v (v_d - v) / m): the world force, then
+  // A_f^-1 R_BW; its horizontal and vertical parts apart when a rotor
+  // leaves its limits.
   const double fx = p.gains.k_vx_Nspm * (v_d.x() - x_.v_W_mps.x());
   const double fz = net_weight_N_ + p.gains.k_vz_Nspm * (v_d.y() - x_.v_W_mps.y());
-  Eigen::Vector2d u = alloc_.A_f_inv * Eigen::Vector2d(c * fx + s * fz, -s * fx + c * fz);
+  Eigen::Vector2d u = u_per_fx * fx + u_per_fz * fz;
   report->demanded_N = u;
   report->below_min = u.minCoeff() < p.rotor_limits.u_min_N;
   report->above_max = u.maxCoeff() > p.rotor_limits.u_max_N;
-  if (report->below_min || report->above_max) {  // the horizontal and vertical parts apart
-    u = LimitTwoRotors(alloc_.A_f_inv * Eigen::Vector2d(c * fx, -s * fx),
-                       alloc_.A_f_inv * Eigen::Vector2d(s * fz, c * fz), p.rotor_limits,
-                       p.allocation);
+  if (report->below_min || report->above_max) {
+    u = LimitTwoRotors(u_per_fx * fx, u_per_fz * fz, p.rotor_limits, p.allocation);
   }
   report->u_N = u;
 
-  // Plant (eqs. Newton and Euler) at the same attitude, explicit Euler.
-  const Eigen::Vector2d thrust_B = alloc_.A_f * u;
-  const Eigen::Vector2d thrust_W(c * thrust_B.x() - s * thrust_B.y(),
-                                 s * thrust_B.x() + c * thrust_B.y());
-  const Eigen::Vector2d accel((thrust_W.x() - p.drag.x_Nspm * x_.v_W_mps.x()) * inv_mass_,
-                              (thrust_W.y() - p.drag.z_Nspm * x_.v_W_mps.y() - net_weight_N_) *
-                                  inv_mass_);
+  // Plant (eqs. Newton and Euler) at the same attitude, explicit Euler;
+  // v += (dt / m) (f_W - D v - weight), the constants grouped off the chain.
+  const Eigen::Vector2d thrust_W = f_W_per_u1 * u.x() + f_W_per_u2 * u.y();
+  const double dt_per_m = dt_s * inv_mass_;
+  const Eigen::Vector2d dv(
+      dt_per_m * (thrust_W.x() - p.drag.x_Nspm * x_.v_W_mps.x()),
+      dt_per_m * (thrust_W.y() - (p.drag.z_Nspm * x_.v_W_mps.y() + net_weight_N_)));
   const double theta_ddot =
       (-p.drag.tau_Nms * x_.theta_dot_radps - buoyancy_arm_Nm_ * s + alloc_.A_tau.dot(u)) * inv_J_;
   x_.r_W_m += dt_s * x_.v_W_mps;
-  x_.v_W_mps += dt_s * accel;
+  x_.v_W_mps += dv;
   const double d = dt_s * x_.theta_dot_radps;
   x_.theta_rad += d;
   x_.theta_dot_radps += dt_s * theta_ddot;
@@ -126,17 +142,15 @@ inline void PlanarFlight::TurnAttitude(double d, bool wrapped) {
   constexpr double kSmallTurn_rad = 1e-3;
   constexpr unsigned kFreshSincosEvery = 4096;
   if (wrapped || !(std::abs(d) <= kSmallTurn_rad) || ++steps_since_sincos_ >= kFreshSincosEvery) {
-    cos_theta_ = std::cos(x_.theta_rad);
-    sin_theta_ = std::sin(x_.theta_rad);
+    cos_sin_theta_ = Eigen::Vector2d(std::cos(x_.theta_rad), std::sin(x_.theta_rad));
     steps_since_sincos_ = 0;
     return;
   }
   const double d2 = d * d;
   const double sin_d = d - d * d2 * (1.0 / 6);
   const double cos_d = 1 - d2 * (0.5 - d2 * (1.0 / 24));
-  const double c = cos_theta_, s = sin_theta_;
-  cos_theta_ = c * cos_d - s * sin_d;
-  sin_theta_ = s * cos_d + c * sin_d;
+  const double c = cos_sin_theta_[0], s = cos_sin_theta_[1];
+  cos_sin_theta_ = Eigen::Vector2d(c * cos_d - s * sin_d, s * cos_d + c * sin_d);
 }
 
 }  // namespace sblimp::core
