@@ -86,9 +86,10 @@ struct VehicleLink {
   dds::Writer<sblimp_GroundTruth> truth;
   dds::Writer<sblimp_ContactEvent> contact;
   std::array<sblimp_SampleRef, sblimp_MAX_SAMPLES_PER_TICK> refs{};
-  // This tick's samples again, for the SensorTick (seqs as written).
+  // This tick's samples: the SensorTick's, then written on their own topics.
   std::array<sblimp_MocapPose, sblimp_MAX_SAMPLES_PER_TICK> tick_mocap{};
   std::array<sblimp_Imu, sblimp_MAX_SAMPLES_PER_TICK> tick_imu{};
+  std::uint32_t n_mocap = 0, n_imu = 0;  // of them, this tick
   bool ready = false;
   bool answered = false;      // this tick
   bool has_command = false;   // a fresh command to apply this tick
@@ -150,33 +151,59 @@ struct SimNode::Impl {
     return i < 0 ? nullptr : &vehicles[static_cast<std::size_t>(i)];
   }
 
+  // The SensorTick of every vehicle goes out first, each flushed at once:
+  // it is all a lockstep agent waits for, so its answer is under way while
+  // the same samples follow on their own topics (same Header.seq, taken
+  // with reserve_seq) with the ground truth and the Tick, for the
+  // recorder, echo and realtime readers.
   void Publish() {
     const std::int64_t t = sim.time_ns();
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       VehicleLink& v = vehicles[i];
       const physics::VehicleTickOutputs& out = sim.outputs(i);
       v.published_at = Clock::now();
-      std::uint32_t n = 0, n_mocap = 0, n_imu = 0;
+      v.n_mocap = v.n_imu = 0;
       for (const physics::MocapSample& m : out.mocap) {
-        sblimp_MocapPose& s = v.tick_mocap[n_mocap++];
+        sblimp_MocapPose& s = v.tick_mocap[v.n_mocap++];
         s = sblimp_MocapPose{};
         ToMocapPose(v.id, m, &s);
-        v.mocap.write(s);
-        v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_MOCAP_POSE, s.header.seq};
+        s.header.seq = v.mocap.reserve_seq();
       }
       for (const physics::ImuSample& m : out.imu) {
         if (v.firmware) {  // the firmware reads its IMU; the bridge publishes its log
           v.firmware->OnImu(m);
           continue;
         }
-        sblimp_Imu& s = v.tick_imu[n_imu++];
+        sblimp_Imu& s = v.tick_imu[v.n_imu++];
         s = sblimp_Imu{};
         ToImu(v.id, m, &s);
-        v.imu.write(s);
-        v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_IMU, s.header.seq};
+        s.header.seq = v.imu.reserve_seq();
+      }
+      sblimp_SensorTick bundle{};
+      bundle.header.stamp_ns = t;
+      bundle.vehicle_id = v.id;
+      bundle.tick_index = sim.tick();
+      bundle.t_ns = t;
+      bundle.dt_ns = sim.tick_ns();
+      dds::BorrowSequence(bundle.mocap, v.tick_mocap.data(), v.n_mocap);
+      dds::BorrowSequence(bundle.imu, v.tick_imu.data(), v.n_imu);
+      v.sensor_tick.write(bundle);
+      v.answered = false;
+      if (options.write_batching) v.sensor_tick.flush();
+    }
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      VehicleLink& v = vehicles[i];
+      std::uint32_t n = 0;
+      for (std::uint32_t j = 0; j < v.n_mocap; ++j) {
+        v.mocap.write_as_is(v.tick_mocap[j]);
+        v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_MOCAP_POSE, v.tick_mocap[j].header.seq};
+      }
+      for (std::uint32_t j = 0; j < v.n_imu; ++j) {
+        v.imu.write_as_is(v.tick_imu[j]);
+        v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_IMU, v.tick_imu[j].header.seq};
       }
       sblimp_GroundTruth truth{};
-      ToGroundTruth(v.id, t, out, sim.true_params(i), &truth);
+      ToGroundTruth(v.id, t, sim.outputs(i), sim.true_params(i), &truth);
       v.truth.write(truth);
       DigestTruth(truth);
       v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_GROUND_TRUTH, truth.header.seq};
@@ -188,22 +215,11 @@ struct SimNode::Impl {
       tick.dt_ns = sim.tick_ns();
       dds::BorrowSequence(tick.samples, v.refs.data(), n);
       v.tick.write(tick);
-      sblimp_SensorTick bundle{};
-      bundle.header.stamp_ns = t;
-      bundle.vehicle_id = v.id;
-      bundle.tick_index = tick.tick_index;
-      bundle.t_ns = t;
-      bundle.dt_ns = tick.dt_ns;
-      dds::BorrowSequence(bundle.mocap, v.tick_mocap.data(), n_mocap);
-      dds::BorrowSequence(bundle.imu, v.tick_imu.data(), n_imu);
-      v.sensor_tick.write(bundle);
-      v.answered = false;
       if (!options.write_batching) continue;
       v.mocap.flush();
       v.imu.flush();
       v.truth.flush();
       v.tick.flush();
-      v.sensor_tick.flush();
     }
     // Each contact once per blimp in it, with one id for the event.
     for (const physics::ContactEvent& c : sim.contacts()) {

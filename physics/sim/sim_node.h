@@ -11,13 +11,15 @@
 /// writer is gone, e.g. a dead agent after its lease, is not ready).
 ///
 /// One tick k, at sim time t_k (design.md, "Lockstep"):
-///   1. per vehicle: write the sensor samples delivered in (t_k-1, t_k],
-///      the ground truth at t_k and the contacts that began, then
-///      Tick{k, t_k, dt, samples}, listing the MocapPose, Imu and
-///      GroundTruth samples by Header.seq (contacts are not listed: no
-///      agent waits for them), then SensorTick{k, the same MocapPose and
-///      Imu samples inline}: what a lockstep agent reads, one delivery per
-///      tick instead of one per sensor reading;
+///   1. for every vehicle, first SensorTick{k, the MocapPose and Imu
+///      samples delivered in (t_k-1, t_k] inline}, flushed at once: what a
+///      lockstep agent reads, one delivery per tick instead of one per
+///      sensor reading, so its answer is under way while the rest is
+///      written; then per vehicle the same samples on their own topics
+///      (same Header.seq), the ground truth at t_k, Tick{k, t_k, dt,
+///      samples} listing the MocapPose, Imu and GroundTruth samples by
+///      Header.seq, and the contacts that began (not listed: no agent
+///      waits for them);
 ///   2. lockstep: wait until every ready vehicle has answered
 ///      RotorCommand{tick = k}, or until tick_timeout of wall-clock time,
 ///      counted as a miss per vehicle that did not answer (its last command

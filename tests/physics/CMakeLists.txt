@@ -13,6 +13,12 @@ target_compile_definitions(physics_world_config_test PRIVATE
 # determinism with three responder processes, a killed agent counted as
 # missed ticks, bad files exit 2.
 if(SBLIMP_WITH_DDS)
+  # What sblimp-sim writes per tick, in process (domain 105).
+  sblimp_add_gtest(NAME physics_sim_node_test SOURCES sim/sim_node_test.cpp
+    LIBS sblimp::sim sblimp::config LABELS "unit;dds" DDS_DOMAIN 105)
+  target_compile_definitions(physics_sim_node_test PRIVATE
+    SBLIMP_SWARMS_DIR="${PROJECT_SOURCE_DIR}/deploy/swarms")
+
   add_test(NAME physics_sim_lockstep
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/lockstep_test.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} 100)

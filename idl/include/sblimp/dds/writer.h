@@ -36,8 +36,13 @@ class Writer {
     sample.header.seq = next_seq_++;
     return dds_write(entity_.get(), &sample);
   }
-  /// Writes `sample` unchanged, Header.seq included (replay, relays).
+  /// Writes `sample` unchanged, Header.seq included (replay, relays, and
+  /// samples whose number was taken earlier with reserve_seq()).
   dds_return_t write_as_is(const T& sample) noexcept { return dds_write(entity_.get(), &sample); }
+  /// Takes this writer's next sequence number for a sample written later
+  /// with write_as_is(), so a copy of it can go out first under the same
+  /// number (the world's SensorTick goes ahead of its MocapPose and Imu).
+  std::uint64_t reserve_seq() noexcept { return next_seq_++; }
   /// Sends what write batching (Internal/WriteBatch) has queued
   /// (dds_write_flush); a no-op without batching.
   void flush() noexcept { dds_write_flush(entity_.get()); }

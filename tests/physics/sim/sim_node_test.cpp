@@ -1,0 +1,178 @@
+// sblimp-sim's DDS shell in process: what it writes per tick, in lockstep
+// with no agent (so it never waits). The SensorTick goes out first; the
+// per-sample topics must then carry exactly its samples under the same
+// Header.seq, and the Tick must list exactly those seqs (plus the ground
+// truth), or the recorder's copy and the agent's input would disagree.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../../idl/dds_test_support.h"
+#include "sblimp/config/swarm_config.h"
+#include "sblimp/dds/dds.h"
+#include "sblimp/physics/simulation.h"
+#include "sblimp/physics/world_config.h"
+#include "sim_node.h"
+
+namespace sblimp::sim {
+namespace {
+
+using dds::testing::TestDomain;
+using dds::testing::WaitUntil;
+
+enum Offset : int { kSensorTickOffset = 0 };
+
+// Every sample of one topic in one vehicle's partition, taken until `count`
+// arrived or patience ran out.
+template <typename T>
+std::vector<T> TakeAll(dds::Reader<T>& reader, std::size_t count) {
+  std::vector<T> all;
+  dds::SampleBuffer<T> buffer(64);
+  WaitUntil([&] {
+    while (reader.take(buffer) > 0)
+      for (const T& s : buffer) {
+        T copy;
+        std::memcpy(&copy, &s, sizeof copy);  // flat types: no sequences
+        all.push_back(copy);
+      }
+    return all.size() >= count;
+  });
+  return all;
+}
+
+bool SameMocap(const sblimp_MocapPose& a, const sblimp_MocapPose& b) {
+  return a.header.seq == b.header.seq && a.header.stamp_ns == b.header.stamp_ns &&
+         a.vehicle_id == b.vehicle_id && a.p_WB.x == b.p_WB.x && a.p_WB.y == b.p_WB.y &&
+         a.p_WB.z == b.p_WB.z && a.q_WB.w == b.q_WB.w && a.q_WB.x == b.q_WB.x &&
+         a.q_WB.y == b.q_WB.y && a.q_WB.z == b.q_WB.z && a.capture_ns == b.capture_ns &&
+         a.frame_number == b.frame_number && a.tracking_valid == b.tracking_valid &&
+         a.marker_error_m == b.marker_error_m;
+}
+
+bool SameImu(const sblimp_Imu& a, const sblimp_Imu& b) {
+  return a.header.seq == b.header.seq && a.header.stamp_ns == b.header.stamp_ns &&
+         a.vehicle_id == b.vehicle_id && a.gyro_B.x == b.gyro_B.x && a.gyro_B.y == b.gyro_B.y &&
+         a.gyro_B.z == b.gyro_B.z && a.accel_B.x == b.accel_B.x &&
+         a.accel_B.y == b.accel_B.y && a.accel_B.z == b.accel_B.z;
+}
+
+TEST(SimNodeTopics, SensorTickSamplesAreThePerSampleTopicsAndTheTickListsThem) {
+  const config::SwarmConfig swarm =
+      config::LoadSwarmConfig(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml");
+  const physics::WorldConfig world = physics::LoadWorldConfig(swarm.world_path);
+  physics::Simulation simulation(world, physics::SimulatedBlimps(swarm), 7);
+  ASSERT_GE(simulation.num_vehicles(), 1u);
+  const auto id = static_cast<std::uint16_t>(physics::SimulatedBlimps(swarm).front().id);
+
+  const dds_domainid_t domain = TestDomain(kSensorTickOffset);
+  dds::Participant world_side(domain);
+  dds::Participant agent_side(domain);
+  const dds::RunMode mode = dds::RunMode::kLockstep;
+  dds::Topic<sblimp_SensorTick> sensor_tick_topic(agent_side);
+  dds::Topic<sblimp_Tick> tick_topic(agent_side);
+  dds::Topic<sblimp_MocapPose> mocap_topic(agent_side);
+  dds::Topic<sblimp_Imu> imu_topic(agent_side);
+  dds::Subscriber sub(agent_side, dds::VehiclePartition(id));
+  // Keep-all, as the recorder reads: every sample of the run stays.
+  dds::Reader<sblimp_SensorTick> sensor_ticks(
+      sub, sensor_tick_topic, dds::RecorderQos(dds::TopicQos<sblimp_SensorTick>(mode)));
+  dds::Reader<sblimp_Tick> ticks(sub, tick_topic,
+                                 dds::RecorderQos(dds::TopicQos<sblimp_Tick>(mode)));
+  dds::Reader<sblimp_MocapPose> mocap(sub, mocap_topic,
+                                      dds::RecorderQos(dds::TopicQos<sblimp_MocapPose>(mode)));
+  dds::Reader<sblimp_Imu> imu(sub, imu_topic, dds::RecorderQos(dds::TopicQos<sblimp_Imu>(mode)));
+
+  SimNodeOptions options;
+  options.mode = SimMode::kLockstep;
+  options.ready_timeout = std::chrono::milliseconds(0);  // no agent: never waits
+  SimNode node(world_side, simulation, options);
+  ASSERT_TRUE(WaitUntil([&] {
+    return sensor_ticks.matched_writers() == 1 && ticks.matched_writers() == 1 &&
+           mocap.matched_writers() == 1 && imu.matched_writers() == 1;
+  }));
+  const std::atomic<bool> stop{false};
+  const SimRunSummary summary = node.Run(200'000'000, stop);  // 0.2 s: 20 ticks
+  ASSERT_GE(summary.ticks, 20u);
+
+  // The SensorTicks, with their sequences copied out of the loan.
+  std::vector<std::uint64_t> tick_of;
+  std::vector<std::vector<sblimp_MocapPose>> inline_mocap;
+  std::vector<std::vector<sblimp_Imu>> inline_imu;
+  dds::SampleBuffer<sblimp_SensorTick> buffer(64);
+  WaitUntil([&] {
+    while (sensor_ticks.take(buffer) > 0)
+      for (const sblimp_SensorTick& t : buffer) {
+        EXPECT_EQ(t.vehicle_id, id);
+        tick_of.push_back(t.tick_index);
+        inline_mocap.emplace_back(t.mocap._buffer, t.mocap._buffer + t.mocap._length);
+        inline_imu.emplace_back(t.imu._buffer, t.imu._buffer + t.imu._length);
+      }
+    return tick_of.size() >= summary.ticks;
+  });
+  ASSERT_GE(tick_of.size(), summary.ticks);
+
+  std::size_t n_mocap = 0, n_imu = 0;
+  for (std::size_t k = 0; k < tick_of.size(); ++k) {
+    EXPECT_EQ(tick_of[k], k) << "SensorTicks in order, none lost";
+    n_mocap += inline_mocap[k].size();
+    n_imu += inline_imu[k].size();
+  }
+  EXPECT_GT(n_mocap, 0u);
+  EXPECT_GT(n_imu, 4 * tick_of.size()) << "500 Hz IMU at 100 Hz control";
+
+  const std::vector<sblimp_MocapPose> mocap_all = TakeAll(mocap, n_mocap);
+  const std::vector<sblimp_Imu> imu_all = TakeAll(imu, n_imu);
+  ASSERT_EQ(mocap_all.size(), n_mocap);
+  ASSERT_EQ(imu_all.size(), n_imu);
+  std::map<std::uint64_t, sblimp_MocapPose> mocap_by_seq;
+  for (const auto& m : mocap_all) mocap_by_seq[m.header.seq] = m;
+  std::map<std::uint64_t, sblimp_Imu> imu_by_seq;
+  for (const auto& m : imu_all) imu_by_seq[m.header.seq] = m;
+
+  // Each inline sample is on its own topic, same seq, same content.
+  for (std::size_t k = 0; k < tick_of.size(); ++k) {
+    for (const auto& m : inline_mocap[k]) {
+      ASSERT_TRUE(mocap_by_seq.count(m.header.seq)) << "tick " << k;
+      EXPECT_TRUE(SameMocap(m, mocap_by_seq[m.header.seq])) << "tick " << k;
+    }
+    for (const auto& m : inline_imu[k]) {
+      ASSERT_TRUE(imu_by_seq.count(m.header.seq)) << "tick " << k;
+      EXPECT_TRUE(SameImu(m, imu_by_seq[m.header.seq])) << "tick " << k;
+    }
+  }
+
+  // Each Tick lists those seqs, in the order written, then the truth.
+  std::map<std::uint64_t, std::vector<std::pair<int, std::uint64_t>>> listed_by_tick;
+  dds::SampleBuffer<sblimp_Tick> tick_buffer(64);
+  WaitUntil([&] {
+    while (ticks.take(tick_buffer) > 0)
+      for (const sblimp_Tick& t : tick_buffer) {
+        auto& listed = listed_by_tick[t.tick_index];
+        for (std::uint32_t i = 0; i < t.samples._length; ++i) {
+          std::int32_t kind = 0;  // an enum from a topic: read as bits
+          std::memcpy(&kind, &t.samples._buffer[i].kind, sizeof kind);
+          listed.emplace_back(kind, t.samples._buffer[i].seq);
+        }
+      }
+    return listed_by_tick.size() >= tick_of.size();
+  });
+  for (std::size_t k = 0; k < tick_of.size(); ++k) {
+    ASSERT_TRUE(listed_by_tick.count(k)) << "tick " << k;
+    std::vector<std::pair<int, std::uint64_t>> listed = listed_by_tick[k], expected;
+    for (const auto& m : inline_mocap[k])
+      expected.emplace_back(sblimp_SAMPLE_KIND_MOCAP_POSE, m.header.seq);
+    for (const auto& m : inline_imu[k]) expected.emplace_back(sblimp_SAMPLE_KIND_IMU, m.header.seq);
+    ASSERT_EQ(listed.size(), expected.size() + 1) << "tick " << k;
+    EXPECT_EQ(listed.back().first, sblimp_SAMPLE_KIND_GROUND_TRUTH) << "tick " << k;
+    listed.pop_back();
+    EXPECT_EQ(listed, expected) << "tick " << k;
+  }
+}
+
+}  // namespace
+}  // namespace sblimp::sim
