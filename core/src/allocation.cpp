@@ -23,12 +23,13 @@ constexpr double kNullEps = 1e-12;
 // n_inv = 1 / n comes precomputed (n is the frame's constant null
 // direction), so the search divides only in its Newton steps.
 template <int N>
-bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
-                      const Eigen::Matrix<double, N, 1>& scaled,
-                      const Eigen::Matrix<double, N, 1>& n_inv, double lo, double hi,
-                      double* s_out, double* lambda_lo, double* lambda_hi) {
+[[gnu::always_inline]] inline bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
+                                                    const Eigen::Matrix<double, N, 1>& scaled,
+                                                    const Eigen::Matrix<double, N, 1>& n_inv,
+                                                    double lo, double hi, double* s_out,
+                                                    double* lambda_lo, double* lambda_hi) {
+  using Arr = Eigen::Array<double, N, 1>;
   double s_min = 0, s_max = 1;
-  double A[N], C[N], slope[N];                // L_i = A_i + slope_i s, U_i = C_i + slope_i s
   auto bound_s = [&](double k, double rhs) {  // k s <= rhs
     if (k > kNullEps)
       s_max = std::min(s_max, rhs / k);
@@ -37,17 +38,19 @@ bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
     else if (rhs < -1e-12)
       s_min = kInf;  // 0 <= rhs violated for every s
   };
-  for (int i = 0; i < N; ++i) {
-    const double inv = n_inv[i];
-    if (inv != 0) {
-      const double to_lo = (lo - fixed[i]) * inv, to_hi = (hi - fixed[i]) * inv;
-      A[i] = inv > 0 ? to_lo : to_hi;
-      C[i] = inv > 0 ? to_hi : to_lo;
-      slope[i] = -scaled[i] * inv;
-    } else {
+  if (!(lo <= hi)) return false;  // no rotor can be inside
+  // L_i = A_i + slope_i s, U_i = C_i + slope_i s, all rotors at once: with
+  // lo <= hi, the lower end is the smaller of the two whatever n_i's sign.
+  const Arr inv = n_inv.array();
+  const Arr to_lo = (lo - fixed.array()) * inv, to_hi = (hi - fixed.array()) * inv;
+  Arr A = to_lo.min(to_hi), C = to_lo.max(to_hi);
+  Arr slope = -scaled.array() * inv;
+  if (!(inv != 0).all()) {
+    for (int i = 0; i < N; ++i) {
+      if (inv[i] != 0) continue;
       A[i] = -kInf, C[i] = kInf, slope[i] = 0;  // never the tightest
-      bound_s(scaled[i], hi - fixed[i]);          // fixed + s scaled <= hi
-      bound_s(-scaled[i], fixed[i] - lo);         // fixed + s scaled >= lo
+      bound_s(scaled[i], hi - fixed[i]);        // fixed + s scaled <= hi
+      bound_s(-scaled[i], fixed[i] - lo);       // fixed + s scaled >= lo
     }
   }
   if (!(s_min <= s_max + 1e-12)) return false;
@@ -55,15 +58,14 @@ bool MaxFeasibleScale(const Eigen::Matrix<double, N, 1>& fixed,
   double l_lo, l_hi;
   for (int iter = 0;; ++iter) {
     // The tightest bounds and their slopes, selected without branches.
-    l_lo = A[0] + slope[0] * s;
-    l_hi = C[0] + slope[0] * s;
+    const Arr L = A + slope * s, U = C + slope * s;
+    l_lo = L[0], l_hi = U[0];
     double slope_lo = slope[0], slope_hi = slope[0];
     for (int i = 1; i < N; ++i) {
-      const double L = A[i] + slope[i] * s, U = C[i] + slope[i] * s;
-      const bool tighter_lo = L > l_lo, tighter_hi = U < l_hi;
-      l_lo = tighter_lo ? L : l_lo;
+      const bool tighter_lo = L[i] > l_lo, tighter_hi = U[i] < l_hi;
+      l_lo = tighter_lo ? L[i] : l_lo;
       slope_lo = tighter_lo ? slope[i] : slope_lo;
-      l_hi = tighter_hi ? U : l_hi;
+      l_hi = tighter_hi ? U[i] : l_hi;
       slope_hi = tighter_hi ? slope[i] : slope_hi;
     }
     const double g = l_hi - l_lo;
@@ -84,21 +86,23 @@ template <int N>
 void FillReport(const Eigen::Matrix<double, N, 1>& demanded, double lo, double hi,
                 SaturationReport<N>* r) {
   r->demanded_N = demanded;
-  r->below_min_mask = r->above_max_mask = 0;
+  r->excess_N = demanded - demanded.cwiseMax(lo).cwiseMin(hi);  // all rotors at once
+  unsigned below = 0, above = 0;
   for (int i = 0; i < N; ++i) {
-    const double clamped = std::clamp(demanded[i], lo, hi);
-    r->excess_N[i] = demanded[i] - clamped;
-    if (demanded[i] < lo) r->below_min_mask |= static_cast<std::uint8_t>(1u << i);
-    if (demanded[i] > hi) r->above_max_mask |= static_cast<std::uint8_t>(1u << i);
+    below |= static_cast<unsigned>(demanded[i] < lo) << i;
+    above |= static_cast<unsigned>(demanded[i] > hi) << i;
   }
+  r->below_min_mask = static_cast<std::uint8_t>(below);
+  r->above_max_mask = static_cast<std::uint8_t>(above);
 }
 
 // The shared priority pipeline: u = beta u_v + alpha u_h + lambda n.
 template <int N>
-void Prioritize(const Eigen::Matrix<double, N, 1>& u_v, const Eigen::Matrix<double, N, 1>& u_h,
-                const Eigen::Matrix<double, N, 1>& n, const Eigen::Matrix<double, N, 1>& n_inv,
-                double lambda_wanted, double lo, double hi,
-                AllocationPolicy policy, Eigen::Matrix<double, N, 1>* u, SaturationReport<N>* r) {
+[[gnu::always_inline]] inline void Prioritize(
+    const Eigen::Matrix<double, N, 1>& u_v, const Eigen::Matrix<double, N, 1>& u_h,
+    const Eigen::Matrix<double, N, 1>& n, const Eigen::Matrix<double, N, 1>& n_inv,
+    double lambda_wanted, double lo, double hi, AllocationPolicy policy,
+    Eigen::Matrix<double, N, 1>* u, SaturationReport<N>* r) {
   using Vec = Eigen::Matrix<double, N, 1>;
   const Vec demanded = u_v + u_h + lambda_wanted * n;
   FillReport(demanded, lo, hi, r);
@@ -287,7 +291,8 @@ XFrameAllocation MakeXFrameAllocation(const XFrameGeometry& g) {
           : Eigen::Matrix<double, 4, 3>::Zero();
   // A_ctrl_inv [f; 0] is its left three columns times f (the same sums,
   // without the + 0 tau_z term).
-  a.A_force_inv = a.invertible ? Eigen::Matrix<double, 4, 3>(a.A_ctrl_inv.leftCols<3>()) : a.A_f_pinv;
+  a.A_force_inv =
+      a.invertible ? Eigen::Matrix<double, 4, 3>(a.A_ctrl_inv.leftCols<3>()) : a.A_f_pinv;
   for (int i = 0; i < 4; ++i)
     a.null_f_inv[i] = std::abs(a.null_f[i]) > kNullEps ? 1.0 / a.null_f[i] : 0.0;
   return a;
@@ -297,9 +302,13 @@ Status AllocateXFrame(const XFrameAllocation& alloc, const VehicleRotors& limits
                       AllocationPolicy policy, const Eigen::Vector3d& f_B_horizontal_N,
                       const Eigen::Vector3d& f_B_vertical_N, double tau_z_Nm, Eigen::Vector4d* u_N,
                       XFrameSaturation* report) {
-  SBLIMP_REQUIRE_FINITE(f_B_horizontal_N, "f_B_horizontal_N");
-  SBLIMP_REQUIRE_FINITE(f_B_vertical_N, "f_B_vertical_N");
-  SBLIMP_REQUIRE_FINITE(tau_z_Nm, "tau_z_Nm");
+  // One test (a sum is not finite when a term is not); the checks that
+  // name the bad input run only when it fails.
+  if (NonFiniteProbe(f_B_horizontal_N + f_B_vertical_N) + NonFiniteProbe(tau_z_Nm) != 0) {
+    SBLIMP_REQUIRE_FINITE(f_B_horizontal_N, "f_B_horizontal_N");
+    SBLIMP_REQUIRE_FINITE(f_B_vertical_N, "f_B_vertical_N");
+    SBLIMP_REQUIRE_FINITE(tau_z_Nm, "tau_z_Nm");
+  }
   if (!alloc.force_full_rank) return Status::Reject("alloc.A_f", "rank deficient");
   // Zero-yaw solutions for each part; yaw is carried by the null direction,
   // so giving it up never disturbs the force. Without yaw authority the null

@@ -73,13 +73,20 @@ VelocityController::VelocityController(const VehicleParams& believed) : params_(
 
 Status VelocityController::Update(const RigidBodyState& x, const VelocitySetpoint& sp,
                                   ControlOutput* out) const {
-  SBLIMP_REQUIRE_FINITE(x.v_W_mps, "state.v_W_mps");
-  SBLIMP_REQUIRE_FINITE(x.q_WB.coeffs(), "state.q_WB");
-  SBLIMP_REQUIRE_FINITE(x.w_B_radps, "state.w_B_radps");
-  SBLIMP_REQUIRE_FINITE(sp.v_W_mps, "setpoint.v_W_mps");
-  SBLIMP_REQUIRE_FINITE(sp.a_ff_W_mps2, "setpoint.a_ff_W_mps2");
-  SBLIMP_REQUIRE_FINITE(sp.yaw_rad, "setpoint.yaw_rad");
-  SBLIMP_REQUIRE_FINITE(sp.yaw_rate_radps, "setpoint.yaw_rate_radps");
+  // All inputs in one test: a sum is not finite when a term is not (and a
+  // finite sum that overflows only makes the checks below run and pass).
+  // The checks that name the bad input run only when the test fails.
+  if (NonFiniteProbe(x.v_W_mps + x.w_B_radps + sp.v_W_mps + sp.a_ff_W_mps2) +
+          NonFiniteProbe(x.q_WB.coeffs()) + NonFiniteProbe(sp.yaw_rad + sp.yaw_rate_radps) !=
+      0) {
+    SBLIMP_REQUIRE_FINITE(x.v_W_mps, "state.v_W_mps");
+    SBLIMP_REQUIRE_FINITE(x.q_WB.coeffs(), "state.q_WB");
+    SBLIMP_REQUIRE_FINITE(x.w_B_radps, "state.w_B_radps");
+    SBLIMP_REQUIRE_FINITE(sp.v_W_mps, "setpoint.v_W_mps");
+    SBLIMP_REQUIRE_FINITE(sp.a_ff_W_mps2, "setpoint.a_ff_W_mps2");
+    SBLIMP_REQUIRE_FINITE(sp.yaw_rad, "setpoint.yaw_rad");
+    SBLIMP_REQUIRE_FINITE(sp.yaw_rate_radps, "setpoint.yaw_rate_radps");
+  }
   const double qn2 = x.q_WB.squaredNorm();
   if (qn2 < 1e-12) return Status::Reject("state.q_WB", "zero norm");
   const auto& p = params_;

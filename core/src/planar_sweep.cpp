@@ -191,9 +191,9 @@ class CircleRuns4 {
           first_below_[k] = below[k];
           first_above_[k] = above[k];
         }
-        const Eigen::Vector2d u = LimitTwoRotors(Eigen::Vector2d(g00[k] * fx[k], g10[k] * fx[k]),
-                                                 Eigen::Vector2d(g01[k] * fz[k], g11[k] * fz[k]),
-                                                 limits_[k], policy_[k]);
+        const Eigen::Vector2d u =
+            LimitTwoRotors(Eigen::Vector2d(g00[k] * fx[k], g10[k] * fx[k]),
+                           Eigen::Vector2d(g01[k] * fz[k], g11[k] * fz[k]), limits_[k], policy_[k]);
         u0[k] = u[0];
         u1[k] = u[1];
       }

@@ -94,16 +94,16 @@ struct XFrameAllocation {
   Eigen::Matrix4d A_ctrl_inv;             ///< zero when A_ctrl is singular
   Eigen::Matrix<double, 4, 3> A_f_pinv;   ///< force-only pseudo-inverse
   Eigen::Vector4d null_f;                 ///< A_f null_f = 0, unit norm
+  double yaw_per_null_Nm = 0;             ///< tau_z produced by u = null_f
+  double condition_number = 0;            ///< of A_ctrl
+  bool invertible = false;                ///< A_ctrl: force and yaw
+  bool force_full_rank = false;           ///< A_f alone (yaw may be lost)
   /// Precomputed for AllocateXFrame (constant per frame, so never per step):
   /// zero-yaw thrusts per unit body force, the left 3 columns of A_ctrl_inv
   /// (or A_f_pinv when A_ctrl is singular), and 1 / null_f (0 where
   /// null_f[i] is 0, i.e. rotor i cannot move along the null space).
   Eigen::Matrix<double, 4, 3> A_force_inv;
   Eigen::Vector4d null_f_inv;
-  double yaw_per_null_Nm = 0;             ///< tau_z produced by u = null_f
-  double condition_number = 0;            ///< of A_ctrl
-  bool invertible = false;                ///< A_ctrl: force and yaw
-  bool force_full_rank = false;           ///< A_f alone (yaw may be lost)
 };
 
 /// Builds the X frame's wrench matrix from arm, tilt (radial or tangential),

@@ -41,6 +41,17 @@ bool AllFinite(const Derived& x) {
 }
 inline bool AllFinite(double x) { return std::isfinite(x); }
 
+/// 0 when every coefficient of an Eigen expression (or a scalar) is finite,
+/// NaN otherwise: x * 0 is NaN exactly for an infinite or NaN x. A sum of
+/// probes tests many inputs in a few packet operations, so a hot entry point
+/// can run its per-field SBLIMP_REQUIRE_FINITE checks (which name the bad
+/// field, one compare and branch per coefficient) only when the sum is not 0.
+template <typename Derived>
+double NonFiniteProbe(const Derived& x) {
+  return (x.array() * 0.0).sum();
+}
+inline double NonFiniteProbe(double x) { return x * 0.0; }
+
 /// Returns early from the enclosing function with a rejection when `expr`
 /// is not finite. Usage: SBLIMP_REQUIRE_FINITE(state.v_W, "state.v_W");
 #define SBLIMP_REQUIRE_FINITE(expr, name)                        \
