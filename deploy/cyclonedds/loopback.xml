@@ -1,8 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Cyclone DDS on loopback only: for tests, CI and the default launch.
      Unicast discovery via 127.0.0.1, no multicast, room for many participants
-     per domain (a loopback-only host otherwise allows at most 9), and a short
-     lease so a dead process is noticed within a second or two.
+     per domain (a loopback-only host otherwise allows at most 9), and a
+     lease of 5 s, so a dead process is noticed within five seconds. Shorter
+     costs CPU: without multicast every participant sends its SPDP to every
+     other one each 0.8 lease, N^2 packets; with 51 participants a 2 s lease
+     took a third of the CPU (50 agents in lockstep 1.0-1.3x real time,
+     1.4-1.8x with 5 s).
      Select it with CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
@@ -18,7 +22,7 @@
       <Peers>
         <Peer address="127.0.0.1"/>
       </Peers>
-      <LeaseDuration>2s</LeaseDuration>
+      <LeaseDuration>5s</LeaseDuration>
     </Discovery>
   </Domain>
 </CycloneDDS>
