@@ -50,6 +50,15 @@ DP99=$(grep -o '99% *[0-9.]*us' "$TMP/ddsperf.log" | tail -3 | sed 's/[^0-9.]//g
 printf "end-to-end (world sample -> agent -> RotorCommand), 1 blimp: p50 %s us, p99 %s us\n" "$P50" "$P99"
 printf "ddsperf ping-pong round trip, same run:                    p50 %s us, p99 %s us\n" "${DP50:-?}" "${DP99:-?}"
 awk -v a="$P50" -v b="${DP50:-0}" 'BEGIN { if (b > 0) printf "ratio p50: %.2fx ddsperf (goal <= 2x)\n", a / b }'
+# Context, not the goal: ddsperf answers on Cyclone's receive thread (a
+# listener) at both ends; the world waits for its answers on a waitset,
+# which costs one more thread wake per round trip. ddsperf in waitset mode
+# shows that wake's price on this machine.
+ddsperf -i "$DOMAIN" -D 6 pong >/dev/null 2>&1 &
+ddsperf -i "$DOMAIN" -D 5 -T KS ping waitset >"$TMP/ddsperf_ws.log" 2>&1 || true
+wait
+DW50=$(grep -o '50% *[0-9.]*us' "$TMP/ddsperf_ws.log" | tail -3 | sed 's/[^0-9.]//g; s/^50//' | sort -n | sed -n 2p)
+printf "context: ddsperf round trip with the ping side on a waitset: p50 %s us\n" "${DW50:-?}"
 
 run "$N" 10
 printf "%d blimps, %d agent processes (telemetry every %d ticks), lockstep: %.2fx real time (%s missed ticks)\n" "$N" "$N" "$TELEMETRY" \
