@@ -151,6 +151,16 @@ struct SimNode::Impl {
     return i < 0 ? nullptr : &vehicles[static_cast<std::size_t>(i)];
   }
 
+  // What a Tick and a SensorTick of the current tick share.
+  template <typename TickSample>
+  void StampTick(std::uint16_t id, TickSample* s) const {
+    s->header.stamp_ns = sim.time_ns();
+    s->vehicle_id = id;
+    s->tick_index = sim.tick();
+    s->t_ns = sim.time_ns();
+    s->dt_ns = sim.tick_ns();
+  }
+
   // The SensorTick of every vehicle goes out first, each flushed at once:
   // it is all a lockstep agent waits for, so its answer is under way while
   // the same samples follow on their own topics (same Header.seq, taken
@@ -180,11 +190,7 @@ struct SimNode::Impl {
         s.header.seq = v.imu.reserve_seq();
       }
       sblimp_SensorTick bundle{};
-      bundle.header.stamp_ns = t;
-      bundle.vehicle_id = v.id;
-      bundle.tick_index = sim.tick();
-      bundle.t_ns = t;
-      bundle.dt_ns = sim.tick_ns();
+      StampTick(v.id, &bundle);
       dds::BorrowSequence(bundle.mocap, v.tick_mocap.data(), v.n_mocap);
       dds::BorrowSequence(bundle.imu, v.tick_imu.data(), v.n_imu);
       v.sensor_tick.write(bundle);
@@ -208,11 +214,7 @@ struct SimNode::Impl {
       DigestTruth(truth);
       v.refs[n++] = sblimp_SampleRef{sblimp_SAMPLE_KIND_GROUND_TRUTH, truth.header.seq};
       sblimp_Tick tick{};
-      tick.header.stamp_ns = t;
-      tick.vehicle_id = v.id;
-      tick.tick_index = sim.tick();
-      tick.t_ns = t;
-      tick.dt_ns = sim.tick_ns();
+      StampTick(v.id, &tick);
       dds::BorrowSequence(tick.samples, v.refs.data(), n);
       v.tick.write(tick);
       if (!options.write_batching) continue;
