@@ -2,8 +2,9 @@
 // 2-core CI machine (issue: foundation):
 //   BM_VelocityControllerStep   one 3-D controller step, allocation included  <= 80 ns
 //   BM_PlanarFlightStep         one planar plant + controller step             <= 20 ns
-//   BM_FlightComputerTick       one agent tick (no target yet; measured ~0.4 us, ~2.5 us
-//                               with its share of IMU predictions and mocap rewinds)
+//   BM_FlightComputerTick       one agent tick at 1 kHz (no target; its share of IMU
+//                               predictions and mocap rewinds per 1 ms)
+//   BM_FlightComputerTick100Hz  one agent tick as agents run it: 10 ms of samples
 // Loops feed each step's output into the next, so nothing is hoisted.
 #include <benchmark/benchmark.h>
 
@@ -157,6 +158,42 @@ void BM_FlightComputerTick(benchmark::State& state) {
   state.counters["armed"] = out.armed;
 }
 BENCHMARK(BM_FlightComputerTick)->Arg(0)->Arg(1)->ArgName("sensors");
+
+// The agent's real tick: 100 Hz, so each tick fuses 10 ms of samples (5 IMU
+// predictions, and every 8 ms a mocap pose 8 ms old that rewinds the ring
+// and predicts again). This is the estimate + control cost inside the
+// world -> agent -> world round trip.
+void BM_FlightComputerTick100Hz(benchmark::State& state) {
+  FlightComputer fc{FlightComputerParams{}};
+  const Eigen::Vector3d p(0.5, 0.5, 1.0);
+  constexpr std::int64_t kMs = 1'000'000;
+  const Eigen::Vector3d f_B(0, 0, 9.81);
+  FlightComputerOutput out;
+  std::int64_t t = 0;
+  auto feed_until = [&](std::int64_t end) {
+    for (; t < end; t += kMs) {
+      if (t % (2 * kMs) == 0) (void)fc.OnImu(ImuMeasurement{t, Eigen::Vector3d::Zero(), f_B});
+      if (t % (8 * kMs) == 0 && t >= 8 * kMs)
+        (void)fc.OnMocap(PoseMeasurement{t - 8 * kMs, p, Eigen::Quaterniond::Identity(), true});
+    }
+  };
+  HoverSpec hover;
+  hover.p_W_m = p;
+  (void)fc.SetMission(hover, 0);
+  for (std::int64_t tick = 0; tick < 2000 * kMs; tick += 10 * kMs) {  // converge, take off
+    feed_until(tick + 1);
+    (void)fc.Tick(tick, &out);
+  }
+  std::int64_t tick = t - kMs;  // the last tick served
+  for (auto _ : state) {
+    tick += 10 * kMs;
+    feed_until(tick + 1);
+    benchmark::DoNotOptimize(fc.Tick(tick, &out));
+    benchmark::ClobberMemory();
+  }
+  state.counters["armed"] = out.armed;
+}
+BENCHMARK(BM_FlightComputerTick100Hz);
 
 }  // namespace
 }  // namespace sblimp::core
