@@ -117,8 +117,8 @@ struct AgentNode::Impl {
     *newest = std::max(*newest, seq);
   }
 
-  // Real time: one IMU sample, on Cyclone's receive thread (mutex held),
-  // fed at once.
+  // One sample, fed at once (mutex held): as it arrives in real time, or
+  // from its tick's SensorTick in lockstep.
   void OnImuSample(const sblimp_Imu& s) {
     CheckSequence(s.header.seq, &last_imu_seq);
     core::ImuMeasurement m;
@@ -153,22 +153,8 @@ struct AgentNode::Impl {
       ++rejections.unknown_vehicle;
       return;
     }
-    for (std::uint32_t i = 0; i < t.imu._length; ++i) {
-      const sblimp_Imu& s = t.imu._buffer[i];
-      CheckSequence(s.header.seq, &last_imu_seq);
-      core::ImuMeasurement m;
-      Rejection why;
-      if (FromImu(s, id, &m, &why)) (void)fc.OnImu(m);
-      else Reject(why);
-    }
-    for (std::uint32_t i = 0; i < t.mocap._length; ++i) {
-      const sblimp_MocapPose& s = t.mocap._buffer[i];
-      CheckSequence(s.header.seq, &last_mocap_seq);
-      core::PoseMeasurement m;
-      Rejection why;
-      if (FromMocapPose(s, id, &m, &why)) (void)fc.OnMocap(m);
-      else Reject(why);
-    }
+    for (std::uint32_t i = 0; i < t.imu._length; ++i) OnImuSample(t.imu._buffer[i]);
+    for (std::uint32_t i = 0; i < t.mocap._length; ++i) OnMocapSample(t.mocap._buffer[i]);
     last_tick_wall = Clock::now();
     ServeTick(t.tick_index, t.t_ns);
   }
