@@ -118,12 +118,56 @@ void BM_VehicleModelEulerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_VehicleModelEulerStep);
 
+// A FlightComputer hovering at rest, and the samples a real agent fuses:
+// IMU at 500 Hz, mocap at 125 Hz with 8 ms latency (so each pose rewinds
+// the state ring). Feed(end) delivers every sample due before `end`, on a
+// 1 ms grid.
+struct HoveringAgent {
+  explicit HoveringAgent(const FlightComputerParams& params) : fc(params) {
+    HoverSpec hover;
+    hover.p_W_m = p;
+    (void)fc.SetMission(hover, 0);
+  }
+  void Feed(std::int64_t end) {
+    for (; t_ns < end; t_ns += kMs) {
+      if (t_ns % (2 * kMs) == 0)
+        (void)fc.OnImu(ImuMeasurement{t_ns, Eigen::Vector3d::Zero(), f_B});
+      if (t_ns % (8 * kMs) == 0 && t_ns >= 8 * kMs)
+        (void)fc.OnMocap(PoseMeasurement{t_ns - 8 * kMs, p, Eigen::Quaterniond::Identity(), true});
+    }
+  }
+  static constexpr std::int64_t kMs = 1'000'000;
+  FlightComputer fc;
+  FlightComputerOutput out;
+  const Eigen::Vector3d p{0.5, 0.5, 1.0};
+  const Eigen::Vector3d f_B{0, 0, 9.81};
+  std::int64_t t_ns = 0;  // the next sample time
+};
+
+// Ticks every `period` ms: 2 s to converge and take off, then the
+// benchmark loop. With `sensors` false no samples come after take-off.
+void RunAgentTicks(benchmark::State& state, HoveringAgent& a, std::int64_t period_ms,
+                   bool sensors) {
+  const std::int64_t period = period_ms * HoveringAgent::kMs;
+  std::int64_t tick = 0;
+  for (; tick < 2000 * HoveringAgent::kMs; tick += period) {
+    a.Feed(tick + 1);
+    (void)a.fc.Tick(tick, &a.out);
+  }
+  for (auto _ : state) {
+    if (sensors) a.Feed(tick + 1);
+    benchmark::DoNotOptimize(a.fc.Tick(tick, &a.out));
+    benchmark::ClobberMemory();
+    tick += period;
+  }
+  state.counters["armed"] = a.out.armed;
+}
+
 // One agent's control tick (FlightComputer::Tick: estimate extrapolated to
 // now, hover reference, geofence, tracking control with the lift
-// feedforward, supervisor, actuation), hovering at rest. With sensors:1
-// each 1 ms tick also gets the samples a real agent fuses between ticks
-// (IMU at 500 Hz, mocap at 125 Hz with 8 ms latency, so the state ring is
-// rewound), so ns per tick is the whole estimator + controller cost.
+// feedforward, supervisor, actuation) at 1 kHz. With sensors:1 each tick
+// also gets its 1 ms of samples, so ns per tick is the estimator +
+// controller cost per 1 ms of data.
 void BM_FlightComputerTick(benchmark::State& state) {
   const bool sensors = state.range(0) != 0;
   FlightComputerParams params;
@@ -131,67 +175,18 @@ void BM_FlightComputerTick(benchmark::State& state) {
     params.supervisor.hold_after_s = 3600;
     params.supervisor.motors_off_after_s = 7200;
   }
-  FlightComputer fc{params};
-  const Eigen::Vector3d p(0.5, 0.5, 1.0);
-  constexpr std::int64_t kMs = 1'000'000;
-  std::int64_t t = 0;
-  const Eigen::Vector3d f_B(0, 0, 9.81);
-  FlightComputerOutput out;
-  auto feed = [&](std::int64_t now) {
-    if (now % (2 * kMs) == 0) (void)fc.OnImu(ImuMeasurement{now, Eigen::Vector3d::Zero(), f_B});
-    if (now % (8 * kMs) == 0 && now >= 8 * kMs)
-      (void)fc.OnMocap(PoseMeasurement{now - 8 * kMs, p, Eigen::Quaterniond::Identity(), true});
-  };
-  HoverSpec hover;
-  hover.p_W_m = p;
-  (void)fc.SetMission(hover, 0);
-  for (; t < 2000 * kMs; t += kMs) {  // converge and take off
-    feed(t);
-    (void)fc.Tick(t, &out);
-  }
-  for (auto _ : state) {
-    if (sensors) feed(t);
-    benchmark::DoNotOptimize(fc.Tick(t, &out));
-    benchmark::ClobberMemory();
-    t += kMs;
-  }
-  state.counters["armed"] = out.armed;
+  HoveringAgent agent(params);
+  RunAgentTicks(state, agent, 1, sensors);
 }
 BENCHMARK(BM_FlightComputerTick)->Arg(0)->Arg(1)->ArgName("sensors");
 
 // The agent's real tick: 100 Hz, so each tick fuses 10 ms of samples (5 IMU
-// predictions, and every 8 ms a mocap pose 8 ms old that rewinds the ring
-// and predicts again). This is the estimate + control cost inside the
+// predictions, and a mocap pose 8 ms old that rewinds the ring and
+// predicts again). This is the estimate + control cost inside the
 // world -> agent -> world round trip.
 void BM_FlightComputerTick100Hz(benchmark::State& state) {
-  FlightComputer fc{FlightComputerParams{}};
-  const Eigen::Vector3d p(0.5, 0.5, 1.0);
-  constexpr std::int64_t kMs = 1'000'000;
-  const Eigen::Vector3d f_B(0, 0, 9.81);
-  FlightComputerOutput out;
-  std::int64_t t = 0;
-  auto feed_until = [&](std::int64_t end) {
-    for (; t < end; t += kMs) {
-      if (t % (2 * kMs) == 0) (void)fc.OnImu(ImuMeasurement{t, Eigen::Vector3d::Zero(), f_B});
-      if (t % (8 * kMs) == 0 && t >= 8 * kMs)
-        (void)fc.OnMocap(PoseMeasurement{t - 8 * kMs, p, Eigen::Quaterniond::Identity(), true});
-    }
-  };
-  HoverSpec hover;
-  hover.p_W_m = p;
-  (void)fc.SetMission(hover, 0);
-  for (std::int64_t tick = 0; tick < 2000 * kMs; tick += 10 * kMs) {  // converge, take off
-    feed_until(tick + 1);
-    (void)fc.Tick(tick, &out);
-  }
-  std::int64_t tick = t - kMs;  // the last tick served
-  for (auto _ : state) {
-    tick += 10 * kMs;
-    feed_until(tick + 1);
-    benchmark::DoNotOptimize(fc.Tick(tick, &out));
-    benchmark::ClobberMemory();
-  }
-  state.counters["armed"] = out.armed;
+  HoveringAgent agent(FlightComputerParams{});
+  RunAgentTicks(state, agent, 10, true);
 }
 BENCHMARK(BM_FlightComputerTick100Hz);
 
