@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -90,12 +93,17 @@ struct VehicleLink {
   std::array<sblimp_MocapPose, sblimp_MAX_SAMPLES_PER_TICK> tick_mocap{};
   std::array<sblimp_Imu, sblimp_MAX_SAMPLES_PER_TICK> tick_imu{};
   std::uint32_t n_mocap = 0, n_imu = 0;  // of them, this tick
-  bool ready = false;
+  bool ready = false;  // the main thread's: read from VehicleStatus
+  // Written by the command listener and the main thread, under
+  // Impl::answer_mutex:
+  bool awaited = false;       // lockstep: this tick is not complete without its answer
   bool answered = false;      // this tick
   bool has_command = false;   // a fresh command to apply this tick
   Eigen::Vector4d command_N = Eigen::Vector4d::Zero();
   bool command_armed = false;
-  Clock::time_point published_at;  // when this tick's first sample was written
+  Clock::time_point published_at;  // when this tick's SensorTick was written
+  // The rotor range a command must lie in (the true vehicle's, fixed).
+  double u_min_N = 0, u_max_N = 0;
   dds_instance_handle_t status_writer = 0;  // the agent process announcing it
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
   VehicleRunSummary summary;
@@ -118,23 +126,27 @@ struct SimNode::Impl {
         sim_status_topic(participant),
         all(participant, dds::kAllPartitions),
         swarm(participant, dds::kSwarmPartition),
-        commands(all, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode)),
         statuses(all, status_topic, dds::TopicQos<sblimp_VehicleStatus>(mode)),
         sim_status(swarm, sim_status_topic, dds::TopicQos<sblimp_SimStatus>(mode)),
-        waitset(participant),
-        command_buffer(256),
         status_buffer(256) {
     options.Validate();
     answer_latency_ns.reserve(kLatencySamples);
     dds::SetWriteBatching(options.write_batching);
     CheckTickCapacity(sim.mocap_rate_hz(), sim.imu_rate_hz());
-    waitset.attach(commands, 1);
     vehicles.reserve(sim.num_vehicles());
     for (std::size_t i = 0; i < sim.num_vehicles(); ++i) {
       vehicles.emplace_back(participant, static_cast<std::uint16_t>(sim.id(i)), mode, tick_topic,
                             sensor_tick_topic, mocap_topic, imu_topic, truth_topic, contact_topic);
-      vehicles.back().summary.id = static_cast<std::uint16_t>(sim.id(i));
+      VehicleLink& v = vehicles.back();
+      v.summary.id = v.id;
+      v.u_min_N = sim.true_params(i).rotors.u_min_N;
+      v.u_max_N = sim.true_params(i).rotors.u_max_N;
     }
+    // Last: its callbacks use the vehicles.
+    commands.emplace(all, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode), 64,
+                     [this](const sblimp_RotorCommand& c, const dds_sample_info_t&) {
+                       OnCommand(c, Clock::now());
+                     });
   }
 
   void CheckTickCapacity(double mocap_hz, double imu_hz) const {
@@ -168,10 +180,11 @@ struct SimNode::Impl {
   // recorder, echo and realtime readers.
   void Publish() {
     const std::int64_t t = sim.time_ns();
+    OpenTick();
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       VehicleLink& v = vehicles[i];
       const physics::VehicleTickOutputs& out = sim.outputs(i);
-      v.published_at = Clock::now();
+      const Clock::time_point started = Clock::now();
       v.n_mocap = v.n_imu = 0;
       for (const physics::MocapSample& m : out.mocap) {
         sblimp_MocapPose& s = v.tick_mocap[v.n_mocap++];
@@ -193,8 +206,11 @@ struct SimNode::Impl {
       StampTick(v.id, &bundle);
       dds::BorrowSequence(bundle.mocap, v.tick_mocap.data(), v.n_mocap);
       dds::BorrowSequence(bundle.imu, v.tick_imu.data(), v.n_imu);
+      {  // before the write: its answer may be back before write() returns
+        std::lock_guard<std::mutex> lock(answer_mutex);
+        v.published_at = started;
+      }
       v.sensor_tick.write(bundle);
-      v.answered = false;
       if (options.write_batching) v.sensor_tick.flush();
     }
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
@@ -302,54 +318,68 @@ struct SimNode::Impl {
     }
   }
 
-  void TakeCommands() {
-    dds_return_t n;
-    do {
-      n = commands.take(command_buffer);
-      for (const sblimp_RotorCommand& c : command_buffer) OnCommand(c);
-    } while (n == static_cast<dds_return_t>(command_buffer.capacity()));
+  // Tick k is open for answers from here: every ready vehicle flown by
+  // RotorCommand owes one (lockstep), none has given it yet.
+  void OpenTick() {
+    std::lock_guard<std::mutex> lock(answer_mutex);
+    open_tick = sim.tick();
+    unanswered = 0;
+    for (VehicleLink& v : vehicles) {
+      v.answered = false;
+      v.awaited = options.mode == SimMode::kLockstep && v.ready && !v.firmware;
+      unanswered += v.awaited;
+    }
   }
 
-  void OnCommand(const sblimp_RotorCommand& c) {
-    VehicleLink* v = Find(c.vehicle_id);
-    if (v == nullptr) {
+  // On Cyclone's receive thread, as each command arrives: the answer is
+  // taken, checked and timed where it lands, as ddsperf times its pongs,
+  // and the main thread is woken once, by the tick's last answer.
+  void OnCommand(const sblimp_RotorCommand& c, Clock::time_point received) {
+    const int i = sim.index_of(c.vehicle_id);  // the vehicle list is fixed: safe here
+    std::lock_guard<std::mutex> lock(answer_mutex);
+    if (i < 0) {
       ++unknown_vehicle;
       return;
     }
-    if (v->firmware) {  // flown by its on-board firmware, not by RotorCommand
-      ++v->summary.rejected_commands;
+    VehicleLink& v = vehicles[static_cast<std::size_t>(i)];
+    if (v.firmware) {  // flown by its on-board firmware, not by RotorCommand
+      ++v.summary.rejected_commands;
       return;
     }
-    const int i = sim.index_of(c.vehicle_id);
     Eigen::Vector4d thrust;
-    if (!FromRotorCommand(c, sim.true_params(static_cast<std::size_t>(i)), &thrust)) {
-      ++v->summary.rejected_commands;
+    if (!FromRotorCommand(c, v.u_min_N, v.u_max_N, &thrust)) {
+      ++v.summary.rejected_commands;
       return;
     }
-    if (c.tick > sim.tick()) {  // a tick not yet published
-      ++v->summary.rejected_commands;
+    if (c.tick > open_tick) {  // a tick not yet published
+      ++v.summary.rejected_commands;
       return;
     }
     if (options.mode == SimMode::kLockstep) {
-      if (c.tick < sim.tick() || v->answered) {
-        ++v->summary.late_commands;
+      if (c.tick < open_tick || v.answered) {
+        ++v.summary.late_commands;
         return;
       }
-      v->answered = true;
+      v.answered = true;
       if (answer_latency_ns.size() < answer_latency_ns.capacity())
-        answer_latency_ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        Clock::now() - v->published_at)
-                                        .count());
+        answer_latency_ns.push_back(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(received - v.published_at)
+                .count());
+      if (v.awaited && --unanswered == 0) all_answered.notify_one();
     }
-    v->has_command = true;
-    v->command_N = thrust;
-    v->command_armed = c.armed;
+    v.has_command = true;
+    v.command_N = thrust;
+    v.command_armed = c.armed;
   }
 
-  bool AllAnswered() const {
-    for (const VehicleLink& v : vehicles)
-      if (v.ready && !v.answered) return false;
-    return true;
+  // A vehicle whose agent left is no longer waited for (main thread).
+  void StopAwaitingTheGone() {
+    std::lock_guard<std::mutex> lock(answer_mutex);
+    for (VehicleLink& v : vehicles)
+      if (v.awaited && !v.ready) {
+        v.awaited = false;
+        if (!v.answered) --unanswered;
+      }
   }
 
   void WaitForReady(const std::atomic<bool>& stop) {
@@ -378,21 +408,24 @@ struct SimNode::Impl {
     }
   }
 
-  // Lockstep: until every ready vehicle answered this tick, or the timeout.
+  // Lockstep: until every awaited vehicle answered this tick, or the
+  // timeout; the statuses are read each slice, so a dead agent is not
+  // waited for longer than one.
   void WaitForAnswers(const std::atomic<bool>& stop) {
     const auto deadline = Clock::now() + options.tick_timeout;
-    TakeCommands();
-    while (!AllAnswered() && !stop.load()) {
+    std::unique_lock<std::mutex> lock(answer_mutex);
+    while (unanswered > 0 && !stop.load()) {
       const auto now = Clock::now();
       if (now >= deadline) break;
       const auto slice = std::min<Clock::duration>(deadline - now, kPollSlice);
-      waitset.wait(slice);
-      TakeCommands();
-      // A vehicle whose agent left is no longer waited for.
-      if (!AllAnswered()) TakeStatuses();
+      if (all_answered.wait_for(lock, slice, [&] { return unanswered == 0; })) break;
+      lock.unlock();
+      TakeStatuses();
+      StopAwaitingTheGone();
+      lock.lock();
     }
     for (VehicleLink& v : vehicles) {
-      if (v.ready && !v.answered) {
+      if (v.awaited && !v.answered) {
         ++v.summary.missed_ticks;
         ++missed_total;
       }
@@ -400,6 +433,7 @@ struct SimNode::Impl {
   }
 
   void Apply() {
+    std::lock_guard<std::mutex> lock(answer_mutex);
     for (VehicleLink& v : vehicles) {
       if (v.firmware) {
         Eigen::Vector4d thrust = Eigen::Vector4d::Zero();
@@ -430,20 +464,28 @@ struct SimNode::Impl {
   dds::Topic<sblimp_SimStatus> sim_status_topic;
   dds::Subscriber all;
   dds::Publisher swarm;
-  dds::Reader<sblimp_RotorCommand> commands;
   dds::Reader<sblimp_VehicleStatus> statuses;
   dds::Writer<sblimp_SimStatus> sim_status;
-  dds::WaitSet waitset;
-  dds::SampleBuffer<sblimp_RotorCommand> command_buffer;
   dds::SampleBuffer<sblimp_VehicleStatus> status_buffer;
   std::vector<VehicleLink> vehicles;
+  // The answers' side (OnCommand, on the receive thread): open_tick,
+  // unanswered, the vehicles' answer fields, unknown_vehicle and
+  // answer_latency_ns are under answer_mutex.
+  std::mutex answer_mutex;
+  std::condition_variable all_answered;
+  std::uint64_t open_tick = 0;
+  int unanswered = 0;  // awaited vehicles that have not answered open_tick
   std::uint64_t next_contact_id = 0;
   std::uint64_t truth_digest = 0xcbf29ce484222325ull;
-  // Lockstep: wall time from writing a vehicle's tick to holding its answer.
+  // Lockstep: wall time from writing a vehicle's SensorTick to its answer
+  // arriving (on the receive thread).
   static constexpr std::size_t kLatencySamples = 1 << 20;
   std::vector<std::int64_t> answer_latency_ns;
   std::int64_t missed_total = 0;
   std::int64_t unknown_vehicle = 0;
+  // Declared after everything its callback touches: destroyed first, and
+  // its destruction waits for a running callback.
+  std::optional<dds::ListenerReader<sblimp_RotorCommand>> commands;
 };
 
 SimNode::SimNode(const dds::Participant& participant, physics::Simulation& sim,
@@ -456,6 +498,7 @@ void SimNode::AttachFirmware(std::uint16_t vehicle_id, std::shared_ptr<OnboardFi
   VehicleLink* v = impl_->Find(vehicle_id);
   if (v == nullptr)
     throw std::invalid_argument("vehicle " + std::to_string(vehicle_id) + ": not in the world");
+  std::lock_guard<std::mutex> lock(impl_->answer_mutex);  // OnCommand reads it
   v->firmware = std::move(firmware);
   v->summary.onboard_firmware = v->firmware != nullptr;
 }
@@ -477,7 +520,6 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     m.Publish();
     m.PublishStatus(rtf(), false);
     if (m.options.mode == SimMode::kLockstep) m.WaitForAnswers(stop);
-    else m.TakeCommands();
     if (stop.load()) break;
     m.Apply();
     if (const core::Status s = sim.AdvanceTick(); !s)
@@ -500,6 +542,8 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     v.truth.flush();
   }
 
+  // Commands may still arrive: what they write is read under the lock.
+  std::unique_lock<std::mutex> lock(m.answer_mutex);
   SimRunSummary r;
   r.mode = m.options.mode;
   r.world = m.options.world_name;

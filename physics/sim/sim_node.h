@@ -23,9 +23,11 @@
 ///   2. lockstep: wait until every ready vehicle has answered
 ///      RotorCommand{tick = k}, or until tick_timeout of wall-clock time,
 ///      counted as a miss per vehicle that did not answer (its last command
-///      stands and the firmware watchdog ages it);
-///      real time / free run: take whatever commands have arrived, newest
-///      per vehicle;
+///      stands and the firmware watchdog ages it); the answers are taken,
+///      checked and timed on Cyclone's receive thread as they arrive (a
+///      listener), and the tick's last one wakes the main thread;
+///      real time / free run: the newest command per vehicle that has
+///      arrived;
 ///   3. hand the commands to the simulation at t_k and step it to t_k+1;
 ///      real time then sleeps until the wall clock reaches t_k+1 / factor.
 /// In lockstep every topic is reliable; at the start the node waits up to

@@ -63,14 +63,13 @@ void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int
   out->impulse_Ns = in.impulse_Ns;
 }
 
-core::Status FromRotorCommand(const sblimp_RotorCommand& in, const core::VehicleParams& vehicle,
+core::Status FromRotorCommand(const sblimp_RotorCommand& in, double u_min_N, double u_max_N,
                               Eigen::Vector4d* thrust_N) {
   Eigen::Vector4d u;
   for (int i = 0; i < 4; ++i) u(i) = in.thrust_N[i];
   if (!u.allFinite()) return core::Status::Reject("thrust_N", "must be finite");
   constexpr double kSlack_N = 1e-9;
-  if (u.minCoeff() < vehicle.rotors.u_min_N - kSlack_N ||
-      u.maxCoeff() > vehicle.rotors.u_max_N + kSlack_N)
+  if (u.minCoeff() < u_min_N - kSlack_N || u.maxCoeff() > u_max_N + kSlack_N)
     return core::Status::Reject("thrust_N", "out of the rotor range [u_min, u_max]");
   *thrust_N = u;
   return core::Status::Ok();

@@ -30,10 +30,9 @@ void ToGroundTruth(std::uint16_t vehicle_id, std::int64_t t_ns,
 void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int64_t t_ns,
                     const physics::ContactEvent& in, sblimp_ContactEvent* out);
 
-/// A rotor command, checked: thrusts finite ("thrust_N") and within
-/// [0, u_max] of the vehicle's true rotors plus 1e-9 N ("thrust_N": out of
-/// range).
-core::Status FromRotorCommand(const sblimp_RotorCommand& in, const core::VehicleParams& vehicle,
+/// A rotor command, checked: thrusts finite ("thrust_N") and within the
+/// true rotors' [u_min_N, u_max_N] plus 1e-9 N ("thrust_N": out of range).
+core::Status FromRotorCommand(const sblimp_RotorCommand& in, double u_min_N, double u_max_N,
                               Eigen::Vector4d* thrust_N);
 
 }  // namespace sblimp::sim
