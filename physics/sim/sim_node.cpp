@@ -382,6 +382,16 @@ struct SimNode::Impl {
       }
   }
 
+  // The agent that announced `v` ready has its SensorTick (or Tick, e.g.
+  // sblimp-responder) reader matched to v's writer. Discovery runs each
+  // way on its own: a tick 0 written before this match never reaches the
+  // agent, and costs a tick_timeout miss.
+  bool AgentHearsTicks(const VehicleLink& v) const {
+    dds_guid_t agent{};
+    return dds::MatchedWriterParticipant(statuses.handle(), v.status_writer, &agent) &&
+           (v.sensor_tick.matched_reader_of(agent) || v.tick.matched_reader_of(agent));
+  }
+
   void WaitForReady(const std::atomic<bool>& stop) {
     if (options.mode != SimMode::kLockstep || options.ready_timeout.count() == 0) {
       TakeStatuses();
@@ -393,7 +403,7 @@ struct SimNode::Impl {
       TakeStatuses();
       std::string waiting;
       for (const VehicleLink& v : vehicles)
-        if (!v.ready) waiting += " " + std::to_string(v.id);
+        if (!v.ready || !AgentHearsTicks(v)) waiting += " " + std::to_string(v.id);
       if (waiting.empty()) return;
       if (Clock::now() >= deadline) {
         spdlog::warn("starting without the agents of vehicles{} (not ready after {} ms)", waiting,

@@ -1,15 +1,21 @@
-// sblimp-sim's DDS shell in process: what it writes per tick, in lockstep
-// with no agent (so it never waits). The SensorTick goes out first; the
-// per-sample topics must then carry exactly its samples under the same
-// Header.seq, and the Tick must list exactly those seqs (plus the ground
-// truth), or the recorder's copy and the agent's input would disagree.
+// sblimp-sim's DDS shell in process.
+//  - What it writes per tick, in lockstep with no agent (so it never
+//    waits). The SensorTick goes out first; the per-sample topics must then
+//    carry exactly its samples under the same Header.seq, and the Tick must
+//    list exactly those seqs (plus the ground truth), or the recorder's
+//    copy and the agent's input would disagree.
+//  - The start: a vehicle whose agent says ready is waited for until that
+//    agent's tick reader is matched too (another participant's reader, a
+//    recorder's, does not count), so the agent sees tick 0.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../../idl/dds_test_support.h"
@@ -25,7 +31,7 @@ namespace {
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kSensorTickOffset = 0 };
+enum Offset : int { kSensorTickOffset = 0, kReadyOffset = 1 };
 
 // Every sample of one topic in one vehicle's partition, taken until `count`
 // arrived or patience ran out.
@@ -172,6 +178,67 @@ TEST(SimNodeTopics, SensorTickSamplesAreThePerSampleTopicsAndTheTickListsThem) {
     listed.pop_back();
     EXPECT_EQ(listed, expected) << "tick " << k;
   }
+}
+
+
+TEST(SimNodeStart, AReadyAgentIsWaitedForUntilItsTickReaderIsMatched) {
+  const config::SwarmConfig swarm =
+      config::LoadSwarmConfig(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml");
+  const physics::WorldConfig world = physics::LoadWorldConfig(swarm.world_path);
+  physics::Simulation simulation(world, physics::SimulatedBlimps(swarm), 7);
+  const auto id = static_cast<std::uint16_t>(physics::SimulatedBlimps(swarm).front().id);
+  const dds::RunMode mode = dds::RunMode::kLockstep;
+
+  const dds_domainid_t domain = TestDomain(kReadyOffset);
+  dds::Participant world_side(domain);
+  dds::Participant recorder_side(domain);
+  dds::Participant agent_side(domain);
+  // A recorder's SensorTick reader: matched from the start, and not the agent's.
+  dds::Topic<sblimp_SensorTick> recorder_topic(recorder_side);
+  dds::Subscriber recorder_sub(recorder_side, dds::VehiclePartition(id));
+  dds::Reader<sblimp_SensorTick> recorded(
+      recorder_sub, recorder_topic, dds::RecorderQos(dds::TopicQos<sblimp_SensorTick>(mode)));
+  // The agent says ready before it has any tick reader.
+  dds::Topic<sblimp_VehicleStatus> status_topic(agent_side);
+  dds::Publisher agent_pub(agent_side, dds::VehiclePartition(id));
+  dds::Writer<sblimp_VehicleStatus> status(agent_pub, status_topic,
+                                           dds::TopicQos<sblimp_VehicleStatus>(mode));
+  sblimp_VehicleStatus ready{};
+  ready.vehicle_id = id;
+  ready.ready = true;
+  ASSERT_EQ(status.write(ready), DDS_RETCODE_OK);
+
+  SimNodeOptions options;
+  options.mode = SimMode::kLockstep;
+  options.ready_timeout = std::chrono::milliseconds(10'000);
+  options.tick_timeout = std::chrono::milliseconds(20);  // nobody answers
+  SimNode node(world_side, simulation, options);
+  ASSERT_TRUE(WaitUntil([&] { return recorded.matched_writers() == 1; }));
+  const std::atomic<bool> stop{false};
+  SimRunSummary summary;
+  std::thread run([&] { summary = node.Run(30'000'000, stop); });  // 3 ticks
+
+  // Long enough for the status to be seen: no tick yet.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  dds::SampleBuffer<sblimp_SensorTick> buffer(8);
+  EXPECT_EQ(recorded.take(buffer), 0) << "the world started before the agent could hear it";
+
+  // The agent's reader appears: the world starts, and tick 0 reaches it.
+  dds::Topic<sblimp_SensorTick> agent_topic(agent_side);
+  dds::Subscriber agent_sub(agent_side, dds::VehiclePartition(id));
+  dds::Reader<sblimp_SensorTick> agent_ticks(agent_sub, agent_topic,
+                                             dds::TopicQos<sblimp_SensorTick>(mode));
+  run.join();
+  EXPECT_EQ(summary.ticks, 3u);
+  std::vector<std::uint64_t> seen;
+  WaitUntil([&] {
+    while (agent_ticks.take(buffer) > 0)
+      for (const sblimp_SensorTick& t : buffer) seen.push_back(t.tick_index);
+    return seen.size() >= 3;
+  });
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), 0u) << "the agent missed the first tick";
+  EXPECT_EQ(summary.missed_ticks, 3) << "one miss per tick: the agent never answers";
 }
 
 }  // namespace

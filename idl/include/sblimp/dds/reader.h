@@ -118,6 +118,17 @@ inline std::int32_t MatchedWriters(dds_entity_t reader) noexcept {
              : 0;
 }
 
+/// The participant of `writer` (a sample's publication_handle) matched to
+/// `reader`: false when it is not (or no longer) matched.
+inline bool MatchedWriterParticipant(dds_entity_t reader, dds_instance_handle_t writer,
+                                     dds_guid_t* participant_key) noexcept {
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, writer);
+  if (e == nullptr) return false;
+  *participant_key = e->participant_key;
+  dds_builtintopic_free_endpoint(e);
+  return true;
+}
+
 /// Pull reader: take/read into a SampleBuffer, wait on condition().
 template <typename T>
 class Reader {

@@ -10,7 +10,10 @@
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "sblimp/dds/entity.h"
 #include "sblimp/dds/qos.h"
@@ -54,6 +57,25 @@ class Writer {
     return dds_get_publication_matched_status(entity_.get(), &status) == DDS_RETCODE_OK
                ? static_cast<std::int32_t>(status.current_count)
                : 0;
+  }
+  /// True when a reader of the participant `participant_key` is matched
+  /// right now (e.g. an agent's, found with MatchedWriterParticipant).
+  /// Discovery only, as matched_readers().
+  bool matched_reader_of(const dds_guid_t& participant_key) const {
+    std::vector<dds_instance_handle_t> readers(
+        static_cast<std::size_t>(std::max(matched_readers(), 0)) + 4);
+    const dds_return_t n =
+        dds_get_matched_subscriptions(entity_.get(), readers.data(), readers.size());
+    const auto listed = std::min(static_cast<std::size_t>(std::max(n, 0)), readers.size());
+    for (std::size_t i = 0; i < listed; ++i) {
+      dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(entity_.get(), readers[i]);
+      if (e == nullptr) continue;  // unmatched meanwhile
+      const bool same =
+          std::memcmp(e->participant_key.v, participant_key.v, sizeof participant_key.v) == 0;
+      dds_builtintopic_free_endpoint(e);
+      if (same) return true;
+    }
+    return false;
   }
   /// The sequence number the next write() will stamp.
   std::uint64_t next_seq() const noexcept { return next_seq_; }
