@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Agents over DDS (issue 5's performance figures), on this machine:
 #  1. end-to-end latency: one blimp, one sblimp-agent, lockstep; the world
-#     measures from writing the tick's sensor samples to holding the
-#     agent's RotorCommand (estimate + control included), p50 and p99; next
-#     to it ddsperf's ping-pong round trip measured in the same run (goal:
-#     p50 within 2x of ddsperf's);
+#     measures from writing the tick's SensorTick to the agent's
+#     RotorCommand arriving (estimate + control included), p50 and p99;
+#     next to it ddsperf's ping-pong round trip measured in the same rounds,
+#     back to back and at the lockstep's own rate (goal: p50 within 2x of
+#     ddsperf's);
 #  2. N blimps with N sblimp-agent processes in lockstep (default 50):
 #     the real-time factor (target: at least 1x on 2 cores).
 #   agent_bench.sh BIN_DIR SOURCE_DIR [N]
@@ -39,26 +40,43 @@ run() {  # run COUNT SIM_S: COUNT agents and the world in lockstep
   wait
 }
 
-run 1 20
-P50=$(num "$TMP/s.json" answer_latency_p50_us) P99=$(num "$TMP/s.json" answer_latency_p99_us)
-ddsperf -i "$DOMAIN" -D 6 pong >/dev/null 2>&1 &
-ddsperf -i "$DOMAIN" -D 5 -T KS ping >"$TMP/ddsperf.log" 2>&1 || true
-wait
-# ddsperf prints per-second lines "... rtt mean Xus min Xus 50% Xus 90% Xus 99% Xus ..."
-DP50=$(grep -o '50% *[0-9.]*us' "$TMP/ddsperf.log" | tail -3 | sed 's/[^0-9.]//g; s/^50//' | sort -n | sed -n 2p)
-DP99=$(grep -o '99% *[0-9.]*us' "$TMP/ddsperf.log" | tail -3 | sed 's/[^0-9.]//g; s/^99//' | sort -n | sed -n 2p)
-printf "end-to-end (world sample -> agent -> RotorCommand), 1 blimp: p50 %s us, p99 %s us\n" "$P50" "$P99"
-printf "ddsperf ping-pong round trip, same run:                    p50 %s us, p99 %s us\n" "${DP50:-?}" "${DP99:-?}"
-awk -v a="$P50" -v b="${DP50:-0}" 'BEGIN { if (b > 0) printf "ratio p50: %.2fx ddsperf (goal <= 2x)\n", a / b }'
-# Context, not the goal: ddsperf answers on Cyclone's receive thread (a
-# listener) at both ends; the world waits for its answers on a waitset,
-# which costs one more thread wake per round trip. ddsperf in waitset mode
-# shows that wake's price on this machine.
-ddsperf -i "$DOMAIN" -D 6 pong >/dev/null 2>&1 &
-ddsperf -i "$DOMAIN" -D 5 -T KS ping waitset >"$TMP/ddsperf_ws.log" 2>&1 || true
-wait
-DW50=$(grep -o '50% *[0-9.]*us' "$TMP/ddsperf_ws.log" | tail -3 | sed 's/[^0-9.]//g; s/^50//' | sort -n | sed -n 2p)
-printf "context: ddsperf round trip with the ping side on a waitset: p50 %s us\n" "${DW50:-?}"
+# ddsperf's round trip: the p50 of its per-second lines ("... rtt mean Xus
+# min Xus 50% Xus 90% Xus 99% Xus ..."), the median of the last three.
+ddsperf_rtt() {  # ddsperf_rtt QUANTILE [PING ARGS...]
+  local q=$1; shift
+  ddsperf -i "$DOMAIN" -D 6 pong >/dev/null 2>&1 &
+  ddsperf -i "$DOMAIN" -D 5 -T KS ping "$@" >"$TMP/ddsperf.log" 2>&1 || true
+  wait
+  grep -o "$q% *[0-9.]*us" "$TMP/ddsperf.log" | tail -3 | sed "s/^$q%//; s/[^0-9.]//g" | sort -n | sed -n 2p
+}
+median() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
+
+# Three rounds, each one lockstep run and ddsperf twice: back to back (a
+# ping the moment the pong is in, so neither core ever idles) and at the
+# rate the lockstep run reached (one round trip per tick with the physics
+# step between them, as the world does). On a VM an idle vCPU wakes
+# slowly, so ddsperf at that rate is the like-for-like transport; both are
+# printed, with the medians over the rounds.
+P50S=() P99S=() D50S=() R50S=() RATES=()
+for round in 1 2 3; do
+  run 1 60
+  P50S+=("$(num "$TMP/s.json" answer_latency_p50_us)") P99S+=("$(num "$TMP/s.json" answer_latency_p99_us)")
+  RATE=$(awk -v t="$(num "$TMP/s.json" ticks)" -v w="$(num "$TMP/s.json" wall_time_s)" \
+    'BEGIN { printf "%d", t / w }')
+  RATES+=("$RATE")
+  D50S+=("$(ddsperf_rtt 50)")
+  R50S+=("$(ddsperf_rtt 50 "${RATE}Hz")")
+done
+P50=$(median "${P50S[@]}") P99=$(median "${P99S[@]}") DP50=$(median "${D50S[@]}")
+RP50=$(median "${R50S[@]}") RATE=$(median "${RATES[@]}")
+printf "end-to-end (world SensorTick -> agent -> RotorCommand received), 1 blimp, lockstep at %s ticks/s:\n" "$RATE"
+printf "  p50 %s us, p99 %s us (rounds: p50 %s)\n" "$P50" "$P99" "${P50S[*]}"
+printf "ddsperf ping-pong round trip, same rounds:\n"
+printf "  back to back:          p50 %s us (rounds: %s)\n" "$DP50" "${D50S[*]}"
+printf "  at the lockstep's rate: p50 %s us (rounds: %s)\n" "$RP50" "${R50S[*]}"
+awk -v a="$P50" -v b="${DP50:-0}" -v c="${RP50:-0}" 'BEGIN {
+  if (b > 0 && c > 0)
+    printf "ratio p50 (goal <= 2x): %.2fx ddsperf at the same rate, %.2fx ddsperf back to back\n", a / c, a / b }'
 
 run "$N" 10
 printf "%d blimps, %d agent processes (telemetry every %d ticks), lockstep: %.2fx real time (%s missed ticks)\n" "$N" "$N" "$TELEMETRY" \
