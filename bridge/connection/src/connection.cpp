@@ -116,6 +116,7 @@ std::string ConnectionOptions::Validate() const {
       {"setpoint_resend_ms", setpoint_resend_ms, 10, 450},
       {"keepalive_ms", keepalive_ms, 10, 60000},
       {"link_timeout_ms", link_timeout_ms, 50, 600000},
+      {"log_stall_ms", log_stall_ms, 0, 600000},
       {"reconnect_backoff_ms", reconnect_backoff_ms, 0, 600000},
       {"reconnect_backoff_max_ms", reconnect_backoff_max_ms, reconnect_backoff_ms, 600000},
       {"request_timeout_ms", request_timeout_ms, 5, 10000},
@@ -127,6 +128,13 @@ std::string ConnectionOptions::Validate() const {
   for (const Check& c : checks) {
     if (c.value < c.lo || c.value > c.hi) return RangeError(c.name, c.lo, c.hi, c.value);
   }
+  const int slowest_block_ms =
+      std::max({log_imu ? imu_period_ms : 0, log_estimate ? estimate_period_ms : 0,
+                log_battery ? battery_period_ms : 0});
+  if (log_stall_ms > 0 && log_stall_ms < 2 * slowest_block_ms)
+    return "log_stall_ms: " + std::to_string(log_stall_ms) +
+           " is under twice the slowest enabled log block's period (" +
+           std::to_string(slowest_block_ms) + " ms); use 0 to turn the check off";
   for (std::size_t i = 0; i < param_writes.size(); ++i) {
     const auto& [name, value] = param_writes[i];
     const std::string field = "param_writes[" + std::to_string(i) + "]";
@@ -214,6 +222,7 @@ struct Connection::Impl {
   std::int64_t backoff_ns = 0;
   std::int64_t last_uplink_ns = 0;
   std::int64_t last_downlink_ns = 0;
+  std::int64_t last_log_ns = 0;  // the last log record, or kConnected's start
   bool ping_outstanding = false;
   std::int64_t ping_sent_ns = 0;
   std::int64_t ping_rtt_start = 0;
@@ -702,6 +711,7 @@ struct Connection::Impl {
     std::string reason = "connected, protocol " + std::to_string(st.protocol_version) + ", " +
                          std::to_string(st.blocks_active) + " log blocks";
     if (!st.warnings.empty()) reason += " (" + std::to_string(st.warnings.size()) + " warnings)";
+    last_log_ns = now_ns;
     SetState(State::kConnected, reason);
   }
 
@@ -742,6 +752,7 @@ struct Connection::Impl {
       off += crtp::LogTypeSize(b.types[k]);
     }
     const std::int64_t fw_ms = Unwrap(d.timestamp_ms);
+    last_log_ns = now_ns;
     ++st.counters.log_packets;
     ++st.blocks[i].packets;
     switch (i) {
@@ -918,6 +929,13 @@ struct Connection::Impl {
     if (now_ns - last_downlink_ns >= timeout_ns) {
       Lose(std::string("no downlink packet for ") + Ms(now_ns - last_downlink_ns) + " (" +
            (st.state == State::kConnected ? "connected" : StepName()) + ")");
+      return;
+    }
+    if (st.state == State::kConnected && st.blocks_active > 0 && opt.log_stall_ms > 0 &&
+        now_ns - last_log_ns >= static_cast<std::int64_t>(opt.log_stall_ms) * kNsPerMs) {
+      ++st.counters.log_stalls;
+      Lose("no log record for " + Ms(now_ns - last_log_ns) + " with " +
+           std::to_string(st.blocks_active) + " log blocks active (rebooted?)");
       return;
     }
     // Re-send only once this link's protocol is known (it picks the encoding).

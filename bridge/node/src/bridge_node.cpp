@@ -597,6 +597,7 @@ BridgeRunSummary BridgeNode::Run(const std::atomic<bool>& stop, double duration_
     v.protocol_version = s.protocol_version;
     v.connects = s.counters.connects;
     v.reconnects = s.counters.reconnects;
+    v.log_stalls = s.counters.log_stalls;
     v.decode_errors = s.counters.decode_errors;
     if (route->group->radio && route->group->broadcast_failures > 0)
       v.warnings.push_back(std::to_string(route->group->broadcast_failures) +
@@ -663,6 +664,7 @@ std::string BridgeRunSummary::Json() const {
       << v.state << "\", \"reason\": \"" << JsonEscaped(v.reason)
       << "\", \"protocol_version\": " << v.protocol_version
       << ", \"connects\": " << v.connects << ", \"reconnects\": " << v.reconnects
+      << ", \"log_stalls\": " << v.log_stalls
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
       << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops

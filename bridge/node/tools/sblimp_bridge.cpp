@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10, 2550));
   app.add_option("--estimate-period-ms", options.connection.estimate_period_ms,
                  "onboard-estimate log block period, ms")->check(CLI::Range(10, 2550));
+  app.add_option("--log-stall-ms", options.connection.log_stall_ms,
+                 "reconnect a Crazyflie whose log records stop this long (a reboot), ms; 0 = off")
+      ->check(CLI::Range(0, 600000));
   bridge::RadioBudgetOptions budget;
   std::string radio_model = "pa";
   app.add_option("--radio-model", radio_model, "Crazyradio model for the budget: pa or 2.0")

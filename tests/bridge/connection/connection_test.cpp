@@ -620,6 +620,41 @@ TEST_F(ConnectionTest, SilenceIsLostThenReconnectsWithBackoffFromTheCache) {
   EXPECT_GT(imu_.size(), n);
 }
 
+TEST_F(ConnectionTest, RebootThatKeepsAnsweringIsLostByItsStalledLogThenReconnects) {
+  auto c = Make(Opts());
+  ASSERT_TRUE(Connect(*c));
+  ASSERT_EQ(c->status().blocks_active, 4);
+  RunFor(*c, 200);
+  ASSERT_FALSE(imu_.empty());
+
+  // A reboot: the blocks are gone, the link still answers (pings, probes).
+  cf_.blocks.clear();
+  const std::int64_t rebooted_at = t_ms_;
+  ASSERT_TRUE(RunUntil(*c, [&] { return c->state() == State::kLost; }, 3000));
+  EXPECT_NEAR(static_cast<double>(t_ms_ - rebooted_at), 1000, 20);
+  EXPECT_NE(c->status().reason.find("no log record"), std::string::npos) << c->status().reason;
+  EXPECT_EQ(c->status().counters.log_stalls, 1u);
+
+  // The reconnect creates the blocks again, and telemetry flows.
+  ASSERT_TRUE(RunUntil(*c, [&] { return c->state() == State::kConnected; }, 5000));
+  EXPECT_EQ(c->status().counters.reconnects, 1u);
+  EXPECT_EQ(c->status().blocks_active, 4);
+  const std::size_t n = imu_.size();
+  RunFor(*c, 200);
+  EXPECT_GT(imu_.size(), n);
+  EXPECT_EQ(c->status().counters.log_stalls, 1u);
+}
+
+TEST_F(ConnectionTest, NoStallCheckWithoutBlocksOrWhenOff) {
+  ConnectionOptions none = Opts();
+  none.log_imu = none.log_estimate = none.log_battery = false;  // pinged, never stalled
+  auto c = Make(none);
+  ASSERT_TRUE(Connect(*c));
+  RunFor(*c, 3000);
+  EXPECT_EQ(c->state(), State::kConnected);
+  EXPECT_EQ(c->status().counters.log_stalls, 0u);
+}
+
 TEST_F(ConnectionTest, LinkLostFlagAndFailingOpensAreHandled) {
   auto c = Make(Opts());
   ASSERT_TRUE(Connect(*c));
@@ -674,6 +709,7 @@ TEST(ConnectionOptionsTest, DefaultsAreValid) {
   EXPECT_EQ(o.setpoint_resend_ms, 100);
   EXPECT_EQ(o.keepalive_ms, 250);
   EXPECT_EQ(o.link_timeout_ms, 1000);
+  EXPECT_EQ(o.log_stall_ms, 1000);
   EXPECT_EQ(o.reconnect_backoff_ms, 500);
   EXPECT_EQ(o.reconnect_backoff_max_ms, 4000);
 }
@@ -692,6 +728,8 @@ TEST(ConnectionOptionsTest, EachBadFieldIsNamed) {
       {[](ConnectionOptions& o) { o.setpoint_resend_ms = 500; }, "setpoint_resend_ms"},
       {[](ConnectionOptions& o) { o.keepalive_ms = 0; }, "keepalive_ms"},
       {[](ConnectionOptions& o) { o.link_timeout_ms = 10; }, "link_timeout_ms"},
+      {[](ConnectionOptions& o) { o.log_stall_ms = -1; }, "log_stall_ms"},
+      {[](ConnectionOptions& o) { o.log_stall_ms = 900; }, "log_stall_ms"},  // battery 500 ms
       {[](ConnectionOptions& o) { o.reconnect_backoff_ms = -1; }, "reconnect_backoff_ms"},
       {[](ConnectionOptions& o) { o.reconnect_backoff_max_ms = 100; }, "reconnect_backoff_max_ms"},
       {[](ConnectionOptions& o) { o.request_timeout_ms = 0; }, "request_timeout_ms"},

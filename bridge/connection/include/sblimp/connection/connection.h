@@ -37,8 +37,10 @@
 ///                (pm_stm32f4.c) counts time since the last *setpoint*
 ///                (commanderGetInactivityTime), so null packets alone do not
 ///                hold it off; only the agent's setpoints do.
-///   kLost        link->lost(), no downlink packet for link_timeout_ms, or a
-///                connect step out of retries: the link is closed; after
+///   kLost        link->lost(), no downlink packet for link_timeout_ms, no
+///                log record for log_stall_ms while blocks are active (a
+///                Crazyflie that rebooted answers pings but has no blocks),
+///                or a connect step out of retries: the link is closed; after
 ///                reconnect_backoff_ms (doubling per failed attempt up to
 ///                reconnect_backoff_max_ms) the factory reopens it and
 ///                kConnecting starts again (TOCs then come from the cache).
@@ -91,6 +93,11 @@ struct ConnectionOptions {
   int keepalive_ms = 250;
   /// No downlink packet for this long = lost, ms. Range 50..600000.
   int link_timeout_ms = 1000;
+  /// Connected with log blocks active but no log record for this long =
+  /// lost, ms (a reboot drops the blocks while the link still answers);
+  /// 0 = off. Range 0..600000, and (when on) at least twice the longest
+  /// enabled block period, so a slow block is not taken for a stall.
+  int log_stall_ms = 1000;
   /// First wait before reopening a lost link, ms; doubles per failed
   /// attempt up to reconnect_backoff_max_ms. Range 0..600000.
   int reconnect_backoff_ms = 500;
@@ -182,6 +189,7 @@ struct ConnectionCounters {
   std::uint64_t connects = 0;           ///< times kConnected was reached
   std::uint64_t reconnect_attempts = 0; ///< factory calls after a loss or a failed open
   std::uint64_t reconnects = 0;         ///< times kConnected was reached again after a loss
+  std::uint64_t log_stalls = 0;         ///< losses declared because log records stopped
 };
 
 struct LinkQuality {

@@ -115,6 +115,7 @@ struct BridgeVehicleSummary {
   std::string reason;  ///< why it is in that state (e.g. no Crazyradio found)
   int protocol_version = -1;
   std::uint64_t connects = 0, reconnects = 0;
+  std::uint64_t log_stalls = 0;  ///< reconnects forced because log records stopped (reboot)
   std::uint64_t setpoints_forwarded = 0;  ///< agent setpoints sent up
   std::uint64_t setpoints_rejected = 0;   ///< non-finite or not encodable
   std::uint64_t stops = 0, emergency_stops = 0;
