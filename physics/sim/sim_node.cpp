@@ -335,41 +335,50 @@ struct SimNode::Impl {
   // taken, checked and timed where it lands, as ddsperf times its pongs,
   // and the main thread is woken once, by the tick's last answer.
   void OnCommand(const sblimp_RotorCommand& c, Clock::time_point received) {
+    // Notified after the lock is released, so the main thread does not
+    // wake only to wait for the mutex.
+    if (Accept(c, received)) all_answered.notify_one();
+  }
+
+  // Checks and stores one command; true when it completed the open tick.
+  bool Accept(const sblimp_RotorCommand& c, Clock::time_point received) {
     const int i = sim.index_of(c.vehicle_id);  // the vehicle list is fixed: safe here
     std::lock_guard<std::mutex> lock(answer_mutex);
     if (i < 0) {
       ++unknown_vehicle;
-      return;
+      return false;
     }
     VehicleLink& v = vehicles[static_cast<std::size_t>(i)];
     if (v.firmware) {  // flown by its on-board firmware, not by RotorCommand
       ++v.summary.rejected_commands;
-      return;
+      return false;
     }
     Eigen::Vector4d thrust;
     if (!FromRotorCommand(c, v.u_min_N, v.u_max_N, &thrust)) {
       ++v.summary.rejected_commands;
-      return;
+      return false;
     }
     if (c.tick > open_tick) {  // a tick not yet published
       ++v.summary.rejected_commands;
-      return;
+      return false;
     }
+    bool completed = false;
     if (options.mode == SimMode::kLockstep) {
       if (c.tick < open_tick || v.answered) {
         ++v.summary.late_commands;
-        return;
+        return false;
       }
       v.answered = true;
       if (answer_latency_ns.size() < answer_latency_ns.capacity())
         answer_latency_ns.push_back(
             std::chrono::duration_cast<std::chrono::nanoseconds>(received - v.published_at)
                 .count());
-      if (v.awaited && --unanswered == 0) all_answered.notify_one();
+      completed = v.awaited && --unanswered == 0;
     }
     v.has_command = true;
     v.command_N = thrust;
     v.command_armed = c.armed;
+    return completed;
   }
 
   // A vehicle whose agent left is no longer waited for (main thread).
