@@ -562,7 +562,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
   }
 
   // Commands may still arrive: what they write is read under the lock.
-  std::unique_lock<std::mutex> lock(m.answer_mutex);
+  const std::lock_guard<std::mutex> lock(m.answer_mutex);
   SimRunSummary r;
   r.mode = m.options.mode;
   r.world = m.options.world_name;
