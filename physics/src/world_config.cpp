@@ -113,8 +113,7 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
       rates.Fail(rates.node(), rates.Key("control_hz"), "must divide physics_hz");
     rates.Finish();
   }
-  c.wind_W_mps = top.Vector("wind_W_mps", Eigen::Vector3d::Zero());
-  c.wind.mean_W_mps = c.wind_W_mps;
+  c.wind.mean_W_mps = top.Vector("wind_W_mps", Eigen::Vector3d::Zero());
   if (top.Has("gusts")) {
     StrictMap g = top.Map("gusts");
     c.wind.gust_sigma_W_mps = g.Vector("sigma_W_mps");
@@ -219,7 +218,7 @@ core::Status Populate(const WorldConfig& c, World* world) {
     if (const auto s = world->AddCylinder(cy); !s) return s;
   for (const auto& w : c.windows)
     if (const auto s = world->AddWindowFrame(w); !s) return s;
-  return world->SetWind(c.wind_W_mps);
+  return world->SetWind(c.wind.mean_W_mps);
 }
 
 core::EstimatorParams EstimatorNoiseFor(const WorldConfig& config, core::EstimatorParams base) {

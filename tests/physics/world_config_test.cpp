@@ -48,7 +48,7 @@ TEST(WorldConfig, ReadsValuesAndDefaults) {
   EXPECT_EQ(c.seed, 1u);
   EXPECT_EQ(c.physics_hz, 1000);
   EXPECT_EQ(c.control_hz, 100);
-  EXPECT_EQ(c.wind_W_mps, Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_EQ(c.wind.mean_W_mps, Eigen::Vector3d(0.1, 0, 0));
   ASSERT_EQ(c.planes.size(), 1u);
   EXPECT_EQ(c.planes[0].offset_m, 0.5);
   EXPECT_EQ(c.planes[0].material.restitution, 0.9);

@@ -55,12 +55,11 @@ struct WorldConfig {
   std::uint64_t seed = 1;
   double physics_hz = 1000;  ///< [100, 10000]
   double control_hz = 100;   ///< [1, physics_hz], divides physics_hz
-  Eigen::Vector3d wind_W_mps = Eigen::Vector3d::Zero();
   std::vector<PlaneSpec> planes;  ///< floors, ceilings
   std::vector<BoxSpec> boxes;     ///< boxes and walls
   std::vector<CylinderSpec> cylinders;
   std::vector<WindowFrameSpec> windows;
-  WindParams wind;          ///< mean = wind_W_mps, plus the gusts
+  WindParams wind;          ///< mean_W_mps from the file's wind_W_mps, plus the gusts
   MocapParams mocap;        ///< every blimp's motion capture
   ImuParams imu;            ///< every blimp's IMU
   WatchdogParams watchdog;  ///< every blimp's firmware command watchdog
