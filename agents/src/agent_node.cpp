@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "sblimp/agents/agent_topics.h"
@@ -290,6 +291,19 @@ struct AgentNode::Impl {
     status.write(s);
   }
 
+  // Lockstep: the world can hear this agent's answers. Discovery runs each
+  // way on its own: the world waits until its SensorTick writer knows this
+  // agent's reader, and this agent announces itself ready only once its
+  // RotorCommand writer knows a reader of the participant whose SensorTick
+  // it hears; an answer written before that match never reaches the world,
+  // and costs it a tick_timeout miss.
+  bool WorldHearsAnswers() const {
+    if (!sensor_ticks) return true;
+    for (const dds_guid_t& world : dds::MatchedWriterParticipants(sensor_ticks->handle()))
+      if (command.matched_reader_of(world)) return true;
+    return false;
+  }
+
   static constexpr std::uint64_t kStatusEveryTicks = 50;
 
   AgentOptions options;
@@ -348,6 +362,16 @@ AgentNode::~AgentNode() = default;
 
 AgentRunSummary AgentNode::Run(const std::atomic<bool>& stop) {
   Impl& m = *impl_;
+  if (m.options.rotor_commands) {
+    auto next_log = Clock::now() + std::chrono::seconds(2);
+    while (!stop.load() && !m.WorldHearsAnswers()) {
+      if (Clock::now() >= next_log) {
+        spdlog::info("vehicle {}: waiting for the world to hear its answers", m.id);
+        next_log = Clock::now() + std::chrono::seconds(2);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
   {
     std::lock_guard<std::mutex> lock(m.mutex);
     m.WriteStatus(true, 0, 0);  // the lockstep announcement
