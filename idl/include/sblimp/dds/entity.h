@@ -15,6 +15,7 @@
 
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -121,5 +122,27 @@ class Subscriber {
  private:
   Entity entity_;
 };
+
+namespace detail {
+/// The participants of the endpoints matched to `entity` right now, via
+/// Cyclone's list call (dds_get_matched_publications/subscriptions) and
+/// data call (..._publication_data/subscription_data); `matched` sizes the
+/// list (the matched status' count, which may grow meanwhile).
+template <typename List, typename Data>
+std::vector<dds_guid_t> MatchedParticipants(dds_entity_t entity, std::int32_t matched, List list,
+                                            Data data) {
+  std::vector<dds_instance_handle_t> handles(static_cast<std::size_t>(std::max(matched, 0)) + 4);
+  const dds_return_t n = list(entity, handles.data(), handles.size());
+  const auto listed = std::min(static_cast<std::size_t>(std::max(n, 0)), handles.size());
+  std::vector<dds_guid_t> participants;
+  for (std::size_t i = 0; i < listed; ++i) {
+    dds_builtintopic_endpoint_t* e = data(entity, handles[i]);
+    if (e == nullptr) continue;  // unmatched meanwhile
+    participants.push_back(e->participant_key);
+    dds_builtintopic_free_endpoint(e);
+  }
+  return participants;
+}
+}  // namespace detail
 
 }  // namespace sblimp::dds

@@ -20,7 +20,6 @@
 
 #include <dds/dds.h>
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -132,16 +131,8 @@ inline bool MatchedWriterParticipant(dds_entity_t reader, dds_instance_handle_t 
 
 /// The participants of the writers matched to `reader` right now.
 inline std::vector<dds_guid_t> MatchedWriterParticipants(dds_entity_t reader) {
-  std::vector<dds_instance_handle_t> writers(
-      static_cast<std::size_t>(std::max(MatchedWriters(reader), 0)) + 4);
-  const dds_return_t n = dds_get_matched_publications(reader, writers.data(), writers.size());
-  std::vector<dds_guid_t> participants;
-  for (std::size_t i = 0; i < std::min(static_cast<std::size_t>(std::max(n, 0)), writers.size());
-       ++i) {
-    dds_guid_t p{};
-    if (MatchedWriterParticipant(reader, writers[i], &p)) participants.push_back(p);
-  }
-  return participants;
+  return detail::MatchedParticipants(reader, MatchedWriters(reader), dds_get_matched_publications,
+                                     dds_get_matched_publication_data);
 }
 
 /// Pull reader: take/read into a SampleBuffer, wait on condition().

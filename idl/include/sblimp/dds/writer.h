@@ -62,20 +62,12 @@ class Writer {
   /// right now (e.g. an agent's, found with MatchedWriterParticipant).
   /// Discovery only, as matched_readers().
   bool matched_reader_of(const dds_guid_t& participant_key) const {
-    std::vector<dds_instance_handle_t> readers(
-        static_cast<std::size_t>(std::max(matched_readers(), 0)) + 4);
-    const dds_return_t n =
-        dds_get_matched_subscriptions(entity_.get(), readers.data(), readers.size());
-    const auto listed = std::min(static_cast<std::size_t>(std::max(n, 0)), readers.size());
-    for (std::size_t i = 0; i < listed; ++i) {
-      dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(entity_.get(), readers[i]);
-      if (e == nullptr) continue;  // unmatched meanwhile
-      const bool same =
-          std::memcmp(e->participant_key.v, participant_key.v, sizeof participant_key.v) == 0;
-      dds_builtintopic_free_endpoint(e);
-      if (same) return true;
-    }
-    return false;
+    const std::vector<dds_guid_t> readers =
+        detail::MatchedParticipants(entity_.get(), matched_readers(),
+                                    dds_get_matched_subscriptions, dds_get_matched_subscription_data);
+    return std::any_of(readers.begin(), readers.end(), [&](const dds_guid_t& p) {
+      return std::memcmp(p.v, participant_key.v, sizeof p.v) == 0;
+    });
   }
   /// The sequence number the next write() will stamp.
   std::uint64_t next_seq() const noexcept { return next_seq_; }
