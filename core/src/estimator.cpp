@@ -108,9 +108,10 @@ PoseEstimator::PoseEstimator(const EstimatorParams& params, const VehicleParams&
       mass_kg_(believed.body.mass_kg),
       tau_motor_s_(believed.rotors.tau_motor_s),
       g_W_(0, 0, -believed.body.gravity_mps2),
-      P_(ErrorStateCovariance::Zero()),
       ring_(static_cast<std::size_t>(params.ring_capacity)),
-      capacity_(params.ring_capacity) {}
+      capacity_(params.ring_capacity),
+      covariance_ring_(static_cast<std::size_t>(params.ring_capacity),
+                       ErrorStateCovariance::Zero()) {}
 
 void PoseEstimator::Reset() {
   initialised_ = false;
@@ -118,34 +119,49 @@ void PoseEstimator::Reset() {
   has_pose_ = false;
   fused_valid_ = false;
   gated_in_row_ = 0;
-  P_.setZero();
+  covariance_valid_ = -1;
+  covariance_from_fused_ = false;
 }
 
 // Nominal: explicit strapdown with the held sample. Error state: the
 // discrete F of the ESKF (Sola, "Quaternion kinematics for the error-state
 // Kalman filter", 5.4), noise per sample (the sensor draws it once per
 // sample, so over a sample's whole interval T the velocity gets sigma T).
-void PoseEstimator::Predict(Nominal* x, ErrorStateCovariance* P, const ImuMeasurement& u,
-                            double dt) const {
+// The two steps share their terms (computed alike each time, so a
+// covariance brought forward later is bit for bit the eager one).
+PoseEstimator::StepTerms PoseEstimator::TermsFor(const Nominal& x, const ImuMeasurement& u,
+                                                 double dt) const {
+  StepTerms t;
+  t.R = x.q_WB.toRotationMatrix();
+  t.f_B = u.accel_B_mps2 - x.b_a_B_mps2;
+  t.w_B = u.gyro_B_radps - x.b_g_B_radps;
+  t.dq = QuaternionExp(t.w_B * dt);
+  return t;
+}
+
+void PoseEstimator::PredictNominal(Nominal* x, const ImuMeasurement& u, double dt) const {
   if (!(dt > 0)) return;
-  const Eigen::Matrix3d R = x->q_WB.toRotationMatrix();
-  const Eigen::Vector3d f_B = u.accel_B_mps2 - x->b_a_B_mps2;
-  const Eigen::Vector3d w_B = u.gyro_B_radps - x->b_g_B_radps;
-  const Eigen::Vector3d a_W = R * f_B + g_W_;
+  const StepTerms t = TermsFor(*x, u, dt);
+  const Eigen::Vector3d a_W = t.R * t.f_B + g_W_;
   x->p_W_m += x->v_W_mps * dt + 0.5 * dt * dt * a_W;
   x->v_W_mps += a_W * dt;
-  const Eigen::Quaterniond dq = QuaternionExp(w_B * dt);
-  x->q_WB = (x->q_WB * dq).normalized();
+  x->q_WB = (x->q_WB * t.dq).normalized();
+}
 
+void PoseEstimator::PredictCovariance(const Nominal& x, ErrorStateCovariance* P,
+                                      const ImuMeasurement& u, double dt,
+                                      double imu_period_s) const {
+  if (!(dt > 0)) return;
+  const StepTerms t = TermsFor(x, u, dt);
   // P <- F P F^T with F's block structure (rows dp, dv, dtheta, db_g, db_a):
   //   dp' = dp + dt dv
   //   dv' = dv + A dtheta + B db_a,   A = -R [f_B]x dt, B = -R dt
   //   dtheta' = C dtheta - dt db_g,    C = Exp(w dt)^T
   // applied to the rows of P, then (P is symmetric) to the rows of (F P)^T:
   // about a sixth of the dense product's work.
-  const Eigen::Matrix3d A = -R * Skew(f_B) * dt;
-  const Eigen::Matrix3d B = -R * dt;
-  const Eigen::Matrix3d C = dq.toRotationMatrix().transpose();
+  const Eigen::Matrix3d A = -t.R * Skew(t.f_B) * dt;
+  const Eigen::Matrix3d B = -t.R * dt;
+  const Eigen::Matrix3d C = t.dq.toRotationMatrix().transpose();
   const auto apply_f = [&](const ErrorStateCovariance& in, ErrorStateCovariance* o) {
     o->middleRows<3>(0) = in.middleRows<3>(0) + dt * in.middleRows<3>(3);
     o->middleRows<3>(3) = in.middleRows<3>(3) + A * in.middleRows<3>(6) + B * in.middleRows<3>(12);
@@ -158,7 +174,7 @@ void PoseEstimator::Predict(Nominal* x, ErrorStateCovariance* P, const ImuMeasur
   FP.transposeInPlace();
   apply_f(FP, &Pn);
 
-  const double T = std::max(dt, imu_period_s_);
+  const double T = std::max(dt, imu_period_s);
   const double qa = params_.accel_noise_mps2 * params_.accel_noise_mps2 * dt * T;
   const double qg = params_.gyro_noise_radps * params_.gyro_noise_radps * dt * T;
   const double qbg =
@@ -174,6 +190,29 @@ void PoseEstimator::Predict(Nominal* x, ErrorStateCovariance* P, const ImuMeasur
     for (int i = 0; i < 3; ++i) Pn(12 + i, 12 + i) += qba;
   }
   *P = 0.5 * (Pn + Pn.transpose());
+}
+
+void PoseEstimator::CatchUpCovariance(int i) const {
+  for (int k = covariance_valid_ + 1; k <= i; ++k) {
+    const Entry& before = EntryAt(k - 1);  // its interval ends at state k
+    const bool from_fused = covariance_from_fused_;
+    const Nominal& x = from_fused ? fused_.x : before.x;
+    const std::int64_t from_ns = from_fused ? fused_.stamp_ns : before.stamp_ns;
+    ErrorStateCovariance& P = CovarianceAt(k);
+    P = from_fused ? fused_.P : CovarianceAt(k - 1);
+    if (before.has_imu)
+      PredictCovariance(x, &P, before.imu, ToS(EntryAt(k).stamp_ns - from_ns),
+                        before.imu_period_s);
+    covariance_valid_ = k;
+    covariance_from_fused_ = false;
+  }
+}
+
+const ErrorStateCovariance& PoseEstimator::covariance() const {
+  static const ErrorStateCovariance kNone = ErrorStateCovariance::Zero();
+  if (!initialised_) return kNone;
+  CatchUpCovariance(size_ - 1);
+  return CovarianceAt(size_ - 1);
 }
 
 bool PoseEstimator::Fuse(const PoseMeasurement& pose, Nominal* x, ErrorStateCovariance* P) const {
@@ -221,27 +260,35 @@ bool PoseEstimator::Fuse(const PoseMeasurement& pose, Nominal* x, ErrorStateCova
   return true;
 }
 
-void PoseEstimator::PushEntry() {
+void PoseEstimator::PushEntry(const ErrorStateCovariance* P) {
   if (size_ == capacity_) {
+    // The oldest state goes; the chain of covariances must not start there.
+    if (covariance_valid_ == 0) CatchUpCovariance(1);
     head_ = (head_ + 1) % capacity_;
     --size_;
+    --covariance_valid_;
   }
   Entry& e = EntryAt(size_);
   ++size_;
   e.stamp_ns = stamp_ns_;
   e.x = x_;
-  e.P = P_;
   e.imu = held_imu_;
   e.has_imu = have_imu_;
+  e.imu_period_s = imu_period_s_;
+  if (P != nullptr) {
+    CovarianceAt(size_ - 1) = *P;
+    covariance_valid_ = size_ - 1;
+    covariance_from_fused_ = false;
+  }
 }
 
 void PoseEstimator::Initialise(const PoseMeasurement& pose) {
   x_ = Nominal{};
   x_.p_W_m = pose.p_W_m;
   x_.q_WB = pose.q_WB.normalized();
-  P_.setZero();
+  ErrorStateCovariance P = ErrorStateCovariance::Zero();
   const auto set = [&](int i0, double sigma) {
-    for (int i = i0; i < i0 + 3; ++i) P_(i, i) = sigma * sigma;
+    for (int i = i0; i < i0 + 3; ++i) P(i, i) = sigma * sigma;
   };
   set(0, params_.initial_position_sigma_m);
   set(3, params_.initial_velocity_sigma_mps);
@@ -252,7 +299,8 @@ void PoseEstimator::Initialise(const PoseMeasurement& pose) {
   // v * latency of position, well inside initial_position_sigma.
   stamp_ns_ = have_imu_ ? std::max(pose.capture_ns, held_imu_.stamp_ns) : pose.capture_ns;
   size_ = head_ = 0;
-  PushEntry();
+  covariance_valid_ = -1;
+  PushEntry(&P);
   initialised_ = true;
   has_pose_ = true;
   last_pose_capture_ns_ = pose.capture_ns;
@@ -279,13 +327,16 @@ Status PoseEstimator::OnImu(const ImuMeasurement& imu) {
     imu_period_s_ = dt_lift;
   }
   if (initialised_) {
-    if (have_imu_ && imu.stamp_ns > stamp_ns_) Predict(&x_, &P_, held_imu_, ToS(imu.stamp_ns - stamp_ns_));
+    // The held sample's interval is now known: it ends at this one.
+    if (have_imu_) EntryAt(size_ - 1).imu_period_s = imu_period_s_;
+    if (have_imu_ && imu.stamp_ns > stamp_ns_)
+      PredictNominal(&x_, held_imu_, ToS(imu.stamp_ns - stamp_ns_));
     const bool advanced = imu.stamp_ns > stamp_ns_;
     if (advanced) stamp_ns_ = imu.stamp_ns;
     held_imu_ = imu;
     have_imu_ = true;
     if (advanced) {
-      PushEntry();
+      PushEntry(nullptr);
     } else {  // a pose extended the state past this sample: hold it from there
       EntryAt(size_ - 1).imu = imu;
       EntryAt(size_ - 1).has_imu = true;
@@ -332,14 +383,18 @@ Status PoseEstimator::OnPose(const PoseMeasurement& pose) {
   // Newest kept state at or before the capture.
   int j = size_ - 1;
   while (j > 0 && EntryAt(j).stamp_ns > pose.capture_ns) --j;
-  const Entry& base_entry = EntryAt(j);
-  // The last fused posterior is newer than that entry when two poses fall
-  // into one IMU interval: start from it, or the earlier update is lost.
-  const bool from_fused = fused_valid_ && fused_.stamp_ns >= base_entry.stamp_ns;
-  const Entry& base = from_fused ? fused_ : base_entry;
-  Nominal x = base.x;
-  ErrorStateCovariance P = base.P;
-  if (base.has_imu) Predict(&x, &P, base.imu, ToS(pose.capture_ns - base.stamp_ns));
+  const Entry& base = EntryAt(j);
+  // The last fuse is newer than that state when two poses fall into one
+  // IMU interval: start from it, or the earlier update is lost.
+  const bool from_fused = fused_valid_ && fused_.stamp_ns >= base.stamp_ns;
+  CatchUpCovariance(j);  // the gain needs the covariance at the capture
+  Nominal x = from_fused ? fused_.x : base.x;
+  ErrorStateCovariance P = from_fused ? fused_.P : CovarianceAt(j);
+  if (base.has_imu) {
+    const double dt = ToS(pose.capture_ns - (from_fused ? fused_.stamp_ns : base.stamp_ns));
+    PredictCovariance(x, &P, base.imu, dt, base.imu_period_s);
+    PredictNominal(&x, base.imu, dt);
+  }
 
   if (!Fuse(pose, &x, &P)) {
     ++counters_.pose_rejected_gated;
@@ -353,29 +408,37 @@ Status PoseEstimator::OnPose(const PoseMeasurement& pose) {
   fused_.stamp_ns = pose.capture_ns;
   fused_.x = x;
   fused_.P = P;
-  fused_.imu = base.imu;
-  fused_.has_imu = base.has_imu;
   fused_valid_ = true;
 
-  // Re-propagate the kept states after the capture with their held samples.
-  std::int64_t t = pose.capture_ns;
-  const ImuMeasurement* u = &base.imu;
-  bool has_u = base.has_imu;
-  for (int i = j + 1; i < size_; ++i) {
-    Entry& e = EntryAt(i);
-    if (has_u) Predict(&x, &P, *u, ToS(e.stamp_ns - t));
-    e.x = x;
-    e.P = P;
-    t = e.stamp_ns;
-    u = &e.imu;
-    has_u = e.has_imu;
-  }
-  x_ = x;
-  P_ = P;
-  if (j == size_ - 1 && pose.capture_ns > stamp_ns_) {
-    // The pose is newer than every IMU sample: the state moves to it.
-    stamp_ns_ = pose.capture_ns;
-    PushEntry();
+  if (j == size_ - 1) {
+    // The pose is at or after the newest IMU sample: the newest state
+    // moves to it (a new state, or the newest one at the same stamp).
+    x_ = x;
+    if (pose.capture_ns > stamp_ns_) {
+      stamp_ns_ = pose.capture_ns;
+      PushEntry(&P);
+    } else {
+      EntryAt(j).x = x;
+      CovarianceAt(j) = P;
+      covariance_from_fused_ = false;
+    }
+  } else {
+    // Re-propagate the nominal states after the capture with their held
+    // samples; their covariances follow from fused_ when read.
+    std::int64_t t = pose.capture_ns;
+    const ImuMeasurement* u = &base.imu;
+    bool has_u = base.has_imu;
+    for (int i = j + 1; i < size_; ++i) {
+      Entry& e = EntryAt(i);
+      if (has_u) PredictNominal(&x, *u, ToS(e.stamp_ns - t));
+      e.x = x;
+      t = e.stamp_ns;
+      u = &e.imu;
+      has_u = e.has_imu;
+    }
+    x_ = x;
+    covariance_valid_ = j;
+    covariance_from_fused_ = true;
   }
   has_pose_ = true;
   last_pose_capture_ns_ = pose.capture_ns;
@@ -420,7 +483,7 @@ EstimatorStatus PoseEstimator::StatusAt(std::int64_t now_ns) const {
   const double sp = params_.converged_position_sigma_m;
   const double sv = params_.converged_velocity_sigma_mps;
   const double sa = params_.converged_attitude_sigma_deg * kDegToRad;
-  const auto d = P_.diagonal();
+  const auto d = covariance().diagonal();
   if (d.segment<3>(0).maxCoeff() > sp * sp || d.segment<3>(3).maxCoeff() > sv * sv ||
       d.segment<3>(6).maxCoeff() > sa * sa)
     return EstimatorStatus::kConverging;
@@ -428,6 +491,17 @@ EstimatorStatus PoseEstimator::StatusAt(std::int64_t now_ns) const {
 }
 
 Status PoseEstimator::Estimate(std::int64_t now_ns, EstimatorOutput* out) const {
+  const Status s = EstimateState(now_ns, out);
+  if (s) EstimateUncertainty(now_ns, out);
+  return s;
+}
+
+void PoseEstimator::EstimateUncertainty(std::int64_t now_ns, EstimatorOutput* out) const {
+  out->covariance_diag = covariance().diagonal();
+  out->status = StatusAt(now_ns);
+}
+
+Status PoseEstimator::EstimateState(std::int64_t now_ns, EstimatorOutput* out) const {
   if (!initialised_) return Status::Reject("estimator", "uninitialised");
   Nominal x = x_;
   const double dt = std::clamp(ToS(now_ns - stamp_ns_), 0.0, params_.max_extrapolation_s);
@@ -451,10 +525,8 @@ Status PoseEstimator::Estimate(std::int64_t now_ns, EstimatorOutput* out) const 
   out->stamp_ns = stamp_ns_ + static_cast<std::int64_t>(std::llround(dt * 1e9));
   out->gyro_bias_B_radps = x.b_g_B_radps;
   out->accel_bias_B_mps2 = x.b_a_B_mps2;
-  out->covariance_diag = P_.diagonal();
   out->buoyancy_N = buoyancy_N();
   out->buoyancy_correction_N = lift_correction_N_;
-  out->status = StatusAt(now_ns);
   out->has_pose = has_pose_;
   out->last_pose_capture_ns = last_pose_capture_ns_;
   return Status::Ok();

@@ -409,6 +409,67 @@ TEST(PoseEstimator, LiftObserverFreezesOnTheGround) {
   EXPECT_DOUBLE_EQ(c.est.buoyancy_N(), before);
 }
 
+// The covariance is propagated only when read. Two filters get the same
+// samples: one reads its covariance after every sample (the eager order),
+// the other only at the poses' fuses, so its ring fills past the last
+// read during a mocap dropout, and poses newer than every IMU sample move
+// its state forward. Every state, gain and covariance must agree bit for
+// bit: the laziness changes when the work is done, never its result.
+void ExpectLazyCovarianceIsEager(const physics::ImuParams& ip, int ring_capacity) {
+  EstimatorParams ep;
+  ep.ring_capacity = ring_capacity;
+  CircleSpec c;
+  c.center_W_m = {0, 0, 1};
+  c.speed_mps = 0.3;
+  Truth truth(VehicleParams{}, c, ip, physics::MocapParams{}, 23);
+  PoseEstimator eager(ep, VehicleParams{}), lazy(ep, VehicleParams{});
+  const auto same = [](const PoseEstimator& a, const PoseEstimator& b, std::int64_t now) {
+    EstimatorOutput oa, ob;
+    ASSERT_EQ(a.EstimateState(now, &oa).ok(), b.EstimateState(now, &ob).ok());
+    EXPECT_EQ(oa.state.p_W_m, ob.state.p_W_m);
+    EXPECT_EQ(oa.state.v_W_mps, ob.state.v_W_mps);
+    EXPECT_EQ(oa.state.q_WB.coeffs(), ob.state.q_WB.coeffs());
+    EXPECT_EQ(oa.gyro_bias_B_radps, ob.gyro_bias_B_radps);
+    EXPECT_EQ(oa.accel_bias_B_mps2, ob.accel_bias_B_mps2);
+  };
+  int dropped = 0;
+  for (int k = 0; k < 6000; ++k) {
+    truth.Step();
+    const bool dropout = truth.t_ns > 3'000'000'000 && truth.t_ns < 3'400'000'000;
+    if (truth.have_imu) {
+      ASSERT_TRUE(eager.OnImu(truth.imu_sample));
+      ASSERT_TRUE(lazy.OnImu(truth.imu_sample));
+      (void)eager.covariance();
+    }
+    if (truth.have_pose && dropout) ++dropped;
+    if (truth.have_pose && !dropout) {
+      ASSERT_EQ(eager.OnPose(truth.pose_sample).ok(), lazy.OnPose(truth.pose_sample).ok());
+      (void)eager.covariance();
+    }
+    if (k % 50 == 0) {
+      same(eager, lazy, truth.t_ns);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  EXPECT_GT(dropped, 40) << "the dropout outlasts the ring";
+  same(eager, lazy, truth.t_ns);
+  EXPECT_EQ(eager.covariance(), lazy.covariance());
+  EXPECT_EQ(eager.StatusAt(truth.t_ns), EstimatorStatus::kOk);
+  EXPECT_EQ(lazy.StatusAt(truth.t_ns), EstimatorStatus::kOk);
+  EXPECT_EQ(eager.counters().pose_fused, lazy.counters().pose_fused);
+  EXPECT_GT(lazy.counters().pose_fused, 600);
+}
+
+TEST(PoseEstimator, LazyCovarianceIsBitForBitTheEagerOne) {
+  ExpectLazyCovarianceIsEager(physics::ImuParams{}, 64);
+}
+
+TEST(PoseEstimator, LazyCovarianceIsEagerWithASmallRingAndImuLaterThanMocap) {
+  physics::ImuParams ip;
+  ip.latency_ns = 20 * kMsNs;  // poses newer than every IMU sample move the state
+  ExpectLazyCovarianceIsEager(ip, 8);
+}
+
 TEST(PoseEstimator, AllocatesNothingPerSample) {
   Converged c;
   const long before = sblimp::test::Allocations();

@@ -30,6 +30,17 @@
 /// the newest IMU sample to now_ns with the held sample, covariance
 /// diagonal, biases, buoyancy, status).
 ///
+/// The covariance is propagated lazily. The nominal state moves with every
+/// sample, but a covariance is only brought forward when something reads
+/// it: a pose's fuse (its gain, at the capture) or the outputs that report
+/// it (covariance(), StatusAt, Estimate's covariance_diag and status).
+/// EstimateState() gives everything a controller reads without that work,
+/// so an agent can send its command first and report the uncertainty
+/// after (FlightComputer::TickCommand). The order of the work does not
+/// change a single bit of any result (tested), only when it is done; the
+/// catching up happens inside const calls, so even those are not
+/// thread-safe.
+///
 /// Status: kUninitialised until the first valid pose; then kConverging
 /// until the position, velocity and attitude sigmas are under the
 /// converged_* thresholds; kOk; kDeadReckoning when no pose has been fused
@@ -173,16 +184,24 @@ class PoseEstimator {
   Status SetThrustCommand(const Eigen::Vector4d& u_cmd_N, bool airborne);
 
   /// The estimate at now_ns. Rejects ("estimator", "uninitialised") before
-  /// the first pose and a non-finite extrapolation; never touches the filter.
+  /// the first pose and a non-finite extrapolation; never changes the
+  /// filter's result. EstimateState, then EstimateUncertainty.
   Status Estimate(std::int64_t now_ns, EstimatorOutput* out) const;
+  /// All of Estimate's output but covariance_diag and status, which it
+  /// leaves as they are: no covariance work.
+  Status EstimateState(std::int64_t now_ns, EstimatorOutput* out) const;
+  /// Estimate's covariance_diag and status (the covariance brought up to
+  /// the newest sample). Leaves the rest of `out` alone.
+  void EstimateUncertainty(std::int64_t now_ns, EstimatorOutput* out) const;
   EstimatorStatus StatusAt(std::int64_t now_ns) const;
 
   /// Back to kUninitialised; counters and the lift estimate are kept.
   void Reset();
 
   // --- for consistency tests (NEES) ---
-  /// Error-state covariance of the newest IMU state.
-  const ErrorStateCovariance& covariance() const { return P_; }
+  /// Error-state covariance of the newest IMU state (zero before the
+  /// first pose).
+  const ErrorStateCovariance& covariance() const;
   /// 15 with accel bias estimation, else 12 (the first 12 error states).
   int error_state_dim() const { return params_.estimate_accel_bias ? 15 : 12; }
   /// The error state of `truth` against the newest IMU state, in the
@@ -209,23 +228,49 @@ class PoseEstimator {
   };
 
  private:
+  /// A kept state: the nominal state at stamp_ns and the IMU sample held
+  /// from there. Its covariance lives in covariance_ring_, same slot.
   struct Entry {
     std::int64_t stamp_ns = 0;
     Nominal x;
-    ErrorStateCovariance P;
     ImuMeasurement imu;  ///< the sample held from stamp_ns on
     bool has_imu = false;
+    /// [s] the held sample's whole interval (its spacing to the next
+    /// sample, or the last spacing seen while it is the newest): the
+    /// noise of any part of it is drawn over this (see Predict).
+    double imu_period_s = 0;
+  };
+  /// The filter just after a fuse, at the pose's capture time.
+  struct Posterior {
+    std::int64_t stamp_ns = 0;
+    Nominal x;
+    ErrorStateCovariance P = ErrorStateCovariance::Zero();
+  };
+  /// The one-interval terms the nominal and covariance steps share.
+  struct StepTerms {
+    Eigen::Matrix3d R;    ///< q_WB at the start
+    Eigen::Vector3d f_B;  ///< [m/s^2] bias-corrected specific force
+    Eigen::Vector3d w_B;  ///< [rad/s] bias-corrected rate
+    Eigen::Quaterniond dq;  ///< Exp(w_B dt)
   };
 
-  void Predict(Nominal* x, ErrorStateCovariance* P, const ImuMeasurement& u, double dt_s) const;
+  StepTerms TermsFor(const Nominal& x, const ImuMeasurement& u, double dt_s) const;
+  void PredictNominal(Nominal* x, const ImuMeasurement& u, double dt_s) const;
+  /// P over dt_s from the state x (before its step) with u held.
+  void PredictCovariance(const Nominal& x, ErrorStateCovariance* P, const ImuMeasurement& u,
+                         double dt_s, double imu_period_s) const;
   /// Fuses `pose` into (x, P); returns false when gated.
   bool Fuse(const PoseMeasurement& pose, Nominal* x, ErrorStateCovariance* P) const;
   void Initialise(const PoseMeasurement& pose);
-  void PushEntry();
-  Entry& EntryAt(int i) { return ring_[static_cast<std::size_t>((head_ + i) % capacity_)]; }
-  const Entry& EntryAt(int i) const {
-    return ring_[static_cast<std::size_t>((head_ + i) % capacity_)];
-  }
+  /// Appends the newest state (stamp_ns_, x_, held_imu_); its covariance
+  /// is `P` when given, else left to the catch-up.
+  void PushEntry(const ErrorStateCovariance* P);
+  Entry& EntryAt(int i) { return ring_[Slot(i)]; }
+  const Entry& EntryAt(int i) const { return ring_[Slot(i)]; }
+  ErrorStateCovariance& CovarianceAt(int i) const { return covariance_ring_[Slot(i)]; }
+  std::size_t Slot(int i) const { return static_cast<std::size_t>((head_ + i) % capacity_); }
+  /// Brings the covariance of kept states up to and including state i.
+  void CatchUpCovariance(int i) const;
   void UpdateLift(const ImuMeasurement& imu, double dt_s);
 
   EstimatorParams params_;
@@ -238,22 +283,31 @@ class PoseEstimator {
   // Newest state.
   bool initialised_ = false;
   Nominal x_;
-  ErrorStateCovariance P_;
   std::int64_t stamp_ns_ = 0;
   bool have_imu_ = false;
   ImuMeasurement held_imu_;
   double imu_period_s_ = 0;  // last observed sample spacing
 
-  // Ring of past states; entry size_-1 is the newest (== x_, P_).
+  // Ring of past states; entry size_-1 is the newest (== x_).
   std::vector<Entry> ring_;
   int capacity_;
   int head_ = 0;
   int size_ = 0;
+  // The lazy covariance (a cache of what eager propagation would hold):
+  // states 0..covariance_valid_ have theirs (those from the last fuse's
+  // interval on are the ones ever read); the next one's comes from fused_
+  // when covariance_from_fused_ (the fuse lies in state covariance_valid_'s
+  // interval), else from the state before it.
+  mutable std::vector<ErrorStateCovariance> covariance_ring_;
+  mutable int covariance_valid_ = -1;
+  mutable bool covariance_from_fused_ = false;
 
   bool has_pose_ = false;
   std::int64_t last_pose_capture_ns_ = 0;
   int gated_in_row_ = 0;
-  Entry fused_;  // posterior at the last fused capture
+  // The last fuse; it lies in some kept state's interval, and holds that
+  // state's sample from its capture on.
+  Posterior fused_;
   bool fused_valid_ = false;
 
   // Lift observer.
