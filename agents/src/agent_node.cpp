@@ -257,12 +257,16 @@ struct AgentNode::Impl {
       stopping = false;
     }
     const core::SupervisorState before = last.supervisor.state;
-    if (!fc.Tick(t_ns, &last)) ++rejections.stale_input;  // time went backwards
+    // The command goes out before the estimator's covariance work, which
+    // only the telemetry reads: the world's round trip does not wait for it.
+    const bool ticked = static_cast<bool>(fc.TickCommand(t_ns, &last));
+    if (!ticked) ++rejections.stale_input;  // time went backwards
     if (options.rotor_commands) {
       sblimp_RotorCommand c{};
       ToRotorCommand(id, k, t_ns, last, &c);
       command.write(c);
     }
+    if (ticked) fc.CompleteEstimate(t_ns, &last);
     ++summary.ticks;
     summary.last_tick = k;
     const bool telemetry_due =

@@ -114,6 +114,16 @@ bool FlightComputer::ApplyGeofence(const RigidBodyState& x, TrajectorySample* re
 }
 
 Status FlightComputer::Tick(std::int64_t now_ns, FlightComputerOutput* out) {
+  const Status s = TickCommand(now_ns, out);
+  if (s) CompleteEstimate(now_ns, out);
+  return s;
+}
+
+void FlightComputer::CompleteEstimate(std::int64_t now_ns, FlightComputerOutput* out) const {
+  if (out->has_estimate) estimator_.EstimateUncertainty(now_ns, &out->estimate);
+}
+
+Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* out) {
   if (now_ns < 0 || (ticked_ && now_ns < last_tick_ns_)) {
     ++counters_.ticks_rejected;
     out->counters = counters_;
@@ -125,8 +135,8 @@ Status FlightComputer::Tick(std::int64_t now_ns, FlightComputerOutput* out) {
   ++counters_.ticks;
   const VehicleParams& vp = params_.believed;
 
-  // 1. Estimate.
-  out->has_estimate = static_cast<bool>(estimator_.Estimate(now_ns, &out->estimate));
+  // 1. Estimate (the state; its uncertainty in CompleteEstimate).
+  out->has_estimate = static_cast<bool>(estimator_.EstimateState(now_ns, &out->estimate));
   const RigidBodyState& x = out->estimate.state;
   const bool has_pose = out->has_estimate && out->estimate.has_pose;
 

@@ -5,10 +5,14 @@
 //   BM_FlightComputerTick       one agent tick at 1 kHz (no target; its share of IMU
 //                               predictions and mocap rewinds per 1 ms)
 //   BM_FlightComputerTick100Hz  one agent tick as agents run it: 10 ms of samples
+//   BM_FlightComputerCommand100Hz  the part of it before the agent's command
+//                               goes out (samples + TickCommand; the
+//                               covariance work of CompleteEstimate after)
 // Loops feed each step's output into the next, so nothing is hoisted.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <vector>
 
 #include "sblimp/core/controller.h"
@@ -189,6 +193,31 @@ void BM_FlightComputerTick100Hz(benchmark::State& state) {
   RunAgentTicks(state, agent, 10, true);
 }
 BENCHMARK(BM_FlightComputerTick100Hz);
+
+// The same tick split as sblimp-agent runs it: the clock covers feeding
+// the samples and TickCommand (what the world's round trip waits for),
+// not CompleteEstimate (the covariance catch-up for the telemetry).
+void BM_FlightComputerCommand100Hz(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  HoveringAgent a{FlightComputerParams{}};
+  const std::int64_t period = 10 * HoveringAgent::kMs;
+  std::int64_t tick = 0;
+  for (; tick < 2000 * HoveringAgent::kMs; tick += period) {
+    a.Feed(tick + 1);
+    (void)a.fc.Tick(tick, &a.out);
+  }
+  for (auto _ : state) {
+    const auto start = Clock::now();
+    a.Feed(tick + 1);
+    benchmark::DoNotOptimize(a.fc.TickCommand(tick, &a.out));
+    benchmark::ClobberMemory();
+    state.SetIterationTime(std::chrono::duration<double>(Clock::now() - start).count());
+    a.fc.CompleteEstimate(tick, &a.out);
+    tick += period;
+  }
+  state.counters["armed"] = a.out.armed;
+}
+BENCHMARK(BM_FlightComputerCommand100Hz)->UseManualTime();
 
 }  // namespace
 }  // namespace sblimp::core

@@ -50,13 +50,24 @@ struct ClosedLoop {
     bool produced = false;
     EXPECT_TRUE(imu.Update(t_ns, x, dx.v_dot_mps2, &is, &produced));
     if (produced) {
-      EXPECT_TRUE(fc.OnImu(ImuMeasurement{is.stamp_ns, is.gyro_B_radps, is.accel_B_mps2}));
+      const ImuMeasurement m{is.stamp_ns, is.gyro_B_radps, is.accel_B_mps2};
+      EXPECT_TRUE(fc.OnImu(m));
+      if (twin) {
+        EXPECT_TRUE(twin->OnImu(m));
+      }
     }
     physics::MocapSample ms;
     EXPECT_TRUE(mocap.Update(t_ns, x, &ms, &produced));
-    if (produced && mocap_on)
-      (void)fc.OnMocap(PoseMeasurement{ms.capture_ns, ms.p_W_m, ms.q_WB, ms.tracking_valid});
+    if (produced && mocap_on) {
+      const PoseMeasurement m{ms.capture_ns, ms.p_W_m, ms.q_WB, ms.tracking_valid};
+      (void)fc.OnMocap(m);
+      if (twin) (void)twin->OnMocap(m);
+    }
     EXPECT_TRUE(fc.Tick(t_ns, &out));
+    if (twin) {
+      EXPECT_TRUE(twin->TickCommand(t_ns, &twin_out));
+      if (t_ns % (100 * kMsNs) == 0) twin->CompleteEstimate(t_ns, &twin_out);
+    }
     EXPECT_TRUE(model->EulerStep(x, out.thrust_N, Environment{}, 1e-3, &x));
     t_ns += kMsNs;
   }
@@ -81,6 +92,10 @@ struct ClosedLoop {
   FlightComputerOutput out;
   std::int64_t t_ns = 0;
   bool mocap_on = true;
+  // When set: fed the same samples, ticked by TickCommand alone, its
+  // estimate completed only every 100 ms.
+  FlightComputer* twin = nullptr;
+  FlightComputerOutput twin_out;
 };
 
 TrajectorySpec HoverAt(const Eigen::Vector3d& p) {
@@ -316,6 +331,39 @@ TEST(FlightComputer, LandTurnsTheMotorsOff) {
   EXPECT_EQ(loop.out.supervisor.state, SupervisorState::kIdle);
   EXPECT_EQ(loop.out.thrust_N, Eigen::Vector4d::Zero());
   EXPECT_FALSE(loop.out.mission_active);
+}
+
+// The agent sends TickCommand's command before CompleteEstimate: the
+// command must not depend on whether, or when, the estimate is completed.
+TEST(FlightComputer, TickCommandGivesTicksCommandBitForBit) {
+  CircleSpec c;
+  c.center_W_m = {0, 0, 1};
+  c.radius_m = 1;
+  c.speed_mps = 0.3;
+  ClosedLoop loop(Eigen::Vector3d(1, 0, 1));
+  FlightComputer twin{FlightComputerParams{}};
+  loop.twin = &twin;
+  ASSERT_TRUE(loop.fc.SetMission(c, 0));
+  ASSERT_TRUE(twin.SetMission(c, 0));
+  int compared = 0, flying = 0;
+  const auto compare = [&] {
+    ASSERT_EQ(loop.out.thrust_N, loop.twin_out.thrust_N) << "at " << loop.t_s() << " s";
+    ASSERT_EQ(loop.out.armed, loop.twin_out.armed);
+    ASSERT_EQ(loop.out.supervisor.state, loop.twin_out.supervisor.state);
+    ASSERT_EQ(loop.out.estimate.state.p_W_m, loop.twin_out.estimate.state.p_W_m);
+    ++compared;
+    if (loop.out.supervisor.state == SupervisorState::kFlying) ++flying;
+  };
+  loop.Fly(8, compare);
+  loop.mocap_on = false;  // into hold: the estimator dead-reckons
+  loop.Fly(0.8, compare);
+  EXPECT_EQ(loop.out.supervisor.state, SupervisorState::kHold);
+  EXPECT_EQ(loop.out.estimate.status, EstimatorStatus::kDeadReckoning);
+  EXPECT_EQ(compared, 8800);
+  EXPECT_GT(flying, 7000);
+  twin.CompleteEstimate(loop.t_ns - kMsNs, &loop.twin_out);
+  EXPECT_EQ(loop.out.estimate.covariance_diag, loop.twin_out.estimate.covariance_diag);
+  EXPECT_EQ(loop.twin_out.estimate.status, EstimatorStatus::kDeadReckoning);
 }
 
 TEST(FlightComputer, TickAllocatesNothing) {

@@ -3,7 +3,8 @@
 /// FlightComputer: everything one blimp agent does per control tick, as one
 /// visible pipeline (crazyflie-firmware stabilizer.c's shape):
 ///
-///   1. estimate    PoseEstimator::Estimate(now)  (IMU + mocap fused between ticks)
+///   1. estimate    PoseEstimator::EstimateState(now)  (IMU + mocap fused between ticks;
+///                  its covariance and status after the command: CompleteEstimate)
 ///   2. reference   Trajectory::Sample(now - mission start)
 ///   3. geofence    clamp the reference into the fence shrunk by margin_m;
 ///                  a blimp about to leave (estimate + velocity * lookahead
@@ -118,9 +119,20 @@ class FlightComputer {
   /// Asks the supervisor to leave a latched state (ignored under estop).
   void ResetSupervisor();
 
-  /// One control tick at now_ns (non-decreasing). Rejects a now_ns earlier
-  /// than the last tick ("now_ns") and then writes only out->counters.
+  /// One control tick at now_ns (non-decreasing): TickCommand, then
+  /// CompleteEstimate. Rejects a now_ns earlier than the last tick
+  /// ("now_ns") and then writes only out->counters.
   Status Tick(std::int64_t now_ns, FlightComputerOutput* out);
+  /// The tick up to its command: all of `out` but estimate.covariance_diag
+  /// and estimate.status, which need the estimator's covariance brought up
+  /// to date and which nothing in the tick reads (the supervisor judges
+  /// the estimate by its last fused pose). An agent sends the command,
+  /// then calls CompleteEstimate for its telemetry, so the lockstep round
+  /// trip does not wait for that work. The command is Tick's, bit for bit.
+  Status TickCommand(std::int64_t now_ns, FlightComputerOutput* out);
+  /// Fills out->estimate.covariance_diag and status for the tick at now_ns
+  /// (when out->has_estimate).
+  void CompleteEstimate(std::int64_t now_ns, FlightComputerOutput* out) const;
 
   const PoseEstimator& estimator() const { return estimator_; }
   const FlightComputerParams& params() const { return params_; }
