@@ -40,14 +40,23 @@ run() {  # run COUNT SIM_S: COUNT agents and the world in lockstep
   wait
 }
 
-# ddsperf's round trip: the p50 of its per-second lines ("... rtt mean Xus
-# min Xus 50% Xus 90% Xus 99% Xus ..."), the median of the last three.
-ddsperf_rtt() {  # ddsperf_rtt QUANTILE [PING ARGS...]
-  local q=$1; shift
+# ddsperf's round trip. Its per-second lines ("... mean Xus min Xus 50% Xus
+# ... cnt N") give HALF the round trip: ddsperf.c records
+# update_roundtrip(..., (tnow - source_timestamp) / 2, ...), a one-way
+# estimate. So the round trip is twice its p50 (median of the last three
+# lines). Back to back, where each ping waits for the last pong, its own
+# count checks that: N round trips in a second take 1e6 / N us each.
+ddsperf_run() {  # ddsperf_run [PING ARGS...]: leaves the log in $TMP/ddsperf.log
   ddsperf -i "$DOMAIN" -D 6 pong >/dev/null 2>&1 &
   ddsperf -i "$DOMAIN" -D 5 -T KS ping "$@" >"$TMP/ddsperf.log" 2>&1 || true
   wait
-  grep -o "$q% *[0-9.]*us" "$TMP/ddsperf.log" | tail -3 | sed "s/^$q%//; s/[^0-9.]//g" | sort -n | sed -n 2p
+}
+ddsperf_field() {  # ddsperf_field PATTERN: the median of the last three lines' values
+  grep -o "$1 *[0-9.]*" "$TMP/ddsperf.log" | tail -3 | sed "s/^$1//; s/[^0-9.]//g" | sort -n | sed -n 2p
+}
+ddsperf_rtt() {  # ddsperf_rtt [PING ARGS...]: the round trip's p50, us
+  ddsperf_run "$@"
+  awk -v h="$(ddsperf_field '50%')" 'BEGIN { if (h > 0) printf "%.3f", 2 * h }'
 }
 median() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
 
@@ -57,22 +66,26 @@ median() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
 # step between them, as the world does). On a VM an idle vCPU wakes
 # slowly, so ddsperf at that rate is the like-for-like transport; both are
 # printed, with the medians over the rounds.
-P50S=() P99S=() D50S=() R50S=() RATES=()
+P50S=() P99S=() D50S=() R50S=() RATES=() PERIODS=() MEANS=()
 for round in 1 2 3; do
   run 1 60
   P50S+=("$(num "$TMP/s.json" answer_latency_p50_us)") P99S+=("$(num "$TMP/s.json" answer_latency_p99_us)")
   RATE=$(awk -v t="$(num "$TMP/s.json" ticks)" -v w="$(num "$TMP/s.json" wall_time_s)" \
     'BEGIN { printf "%d", t / w }')
   RATES+=("$RATE")
-  D50S+=("$(ddsperf_rtt 50)")
-  R50S+=("$(ddsperf_rtt 50 "${RATE}Hz")")
+  D50S+=("$(ddsperf_rtt)")
+  PERIODS+=("$(awk -v n="$(ddsperf_field cnt)" 'BEGIN { if (n > 0) printf "%.3f", 1e6 / n }')")
+  MEANS+=("$(ddsperf_field mean)")
+  R50S+=("$(ddsperf_rtt "${RATE}Hz")")
 done
 P50=$(median "${P50S[@]}") P99=$(median "${P99S[@]}") DP50=$(median "${D50S[@]}")
 RP50=$(median "${R50S[@]}") RATE=$(median "${RATES[@]}")
 printf "end-to-end (world SensorTick -> agent -> RotorCommand received), 1 blimp, lockstep at %s ticks/s:\n" "$RATE"
 printf "  p50 %s us, p99 %s us (rounds: p50 %s)\n" "$P50" "$P99" "${P50S[*]}"
-printf "ddsperf ping-pong round trip, same rounds:\n"
+printf "ddsperf ping-pong round trip (twice the half-round-trip it prints), same rounds:\n"
 printf "  back to back:          p50 %s us (rounds: %s)\n" "$DP50" "${D50S[*]}"
+printf "    check: back to back a round trip took %s us (1e6 / its count per second), twice its printed mean is %s us\n" \
+  "$(median "${PERIODS[@]}")" "$(awk -v m="$(median "${MEANS[@]}")" 'BEGIN { printf "%.3f", 2 * m }')"
 printf "  at the lockstep's rate: p50 %s us (rounds: %s)\n" "$RP50" "${R50S[*]}"
 awk -v a="$P50" -v b="${DP50:-0}" -v c="${RP50:-0}" 'BEGIN {
   if (b > 0 && c > 0)
