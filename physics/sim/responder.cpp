@@ -11,9 +11,16 @@
 // listed pose), so the answers depend on the samples and a lost or
 // reordered sample would change the run. It exits on SIGINT/SIGTERM or when
 // --idle seconds pass without a tick, printing ticks answered per vehicle.
+//
+// In lockstep a vehicle is announced ready only once the world can hear
+// it and it can hear the world (as sblimp-agent does): its RotorCommand
+// writer is matched to a reader of the participant whose Tick it reads,
+// and that participant's MocapPose writer is matched to its mocap reader.
+// An answer written before the first match is lost (a tick_timeout miss).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -43,15 +50,18 @@ struct Vehicle {
       : id(vehicle_id),
         sub(p, dds::VehiclePartition(vehicle_id)),
         pub(p, dds::VehiclePartition(vehicle_id)),
-        ticks(sub, tick_topic, dds::TopicQos<sblimp_Tick>(mode)),
         mocap(sub, mocap_topic, dds::TopicQos<sblimp_MocapPose>(mode)),
+        ticks(sub, tick_topic, dds::TopicQos<sblimp_Tick>(mode)),
         command(pub, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode)),
         status(pub, status_topic, dds::TopicQos<sblimp_VehicleStatus>(mode)) {}
   std::uint16_t id;
   dds::Subscriber sub;
   dds::Publisher pub;
-  dds::Reader<sblimp_Tick> ticks;
+  // The mocap reader first: discovery announces endpoints in the order
+  // they are made, so a world that has matched the Tick reader (what it
+  // waits for) has seen this one too.
   dds::Reader<sblimp_MocapPose> mocap;
+  dds::Reader<sblimp_Tick> ticks;
   dds::Writer<sblimp_RotorCommand> command;
   dds::Writer<sblimp_VehicleStatus> status;
   // Ticks waiting for their samples: index and the mocap seqs they list.
@@ -64,6 +74,20 @@ struct Vehicle {
   double last_z_m = 0;
   bool have_z = false;
   std::uint64_t answered = 0;
+  bool announced = false;
+
+  // See the file comment.
+  bool HearsAndIsHeardByTheWorld() const {
+    const std::vector<dds_guid_t> mocap_writers = dds::MatchedWriterParticipants(mocap.handle());
+    for (const dds_guid_t& world : dds::MatchedWriterParticipants(ticks.handle())) {
+      const bool sends_mocap =
+          std::any_of(mocap_writers.begin(), mocap_writers.end(), [&](const dds_guid_t& p) {
+            return std::memcmp(p.v, world.v, sizeof p.v) == 0;
+          });
+      if (sends_mocap && command.matched_reader_of(world)) return true;
+    }
+    return false;
+  }
 };
 
 std::vector<std::uint16_t> ParseIds(const std::string& text) {
@@ -132,21 +156,29 @@ int main(int argc, char** argv) {
   }
   const core::VehicleParams params;  // the default vehicle
   const double hover_N = physics::LevelHoverThrust_N(params);
-  for (auto& v : vehicles) {
-    sblimp_VehicleStatus s{};
-    s.vehicle_id = v->id;
-    s.state = sblimp_SUPERVISOR_STATE_FLYING;
-    s.ready = true;
-    v->status.write(s);
-  }
+  const auto announce_the_ready = [&] {
+    for (auto& v : vehicles) {
+      if (v->announced) continue;
+      if (mode == dds::RunMode::kLockstep && !v->HearsAndIsHeardByTheWorld()) continue;
+      sblimp_VehicleStatus s{};
+      s.vehicle_id = v->id;
+      s.state = sblimp_SUPERVISOR_STATE_FLYING;
+      s.ready = true;
+      v->status.write(s);
+      v->announced = true;
+    }
+  };
 
   dds::SampleBuffer<sblimp_Tick> tick_buffer(64);
   dds::SampleBuffer<sblimp_MocapPose> mocap_buffer(64);
   std::vector<dds_attach_t> triggered(vehicles.size() * 2 + 1);
   auto last_tick = std::chrono::steady_clock::now();
   while (!g_stop.load()) {
-    const dds_return_t n = waitset.wait(std::chrono::milliseconds(50), triggered.data(),
-                                        triggered.size());
+    announce_the_ready();
+    const bool all_announced =
+        std::all_of(vehicles.begin(), vehicles.end(), [](const auto& v) { return v->announced; });
+    const dds_return_t n = waitset.wait(std::chrono::milliseconds(all_announced ? 50 : 5),
+                                        triggered.data(), triggered.size());
     if (n <= 0) {
       if (std::chrono::steady_clock::now() - last_tick > std::chrono::duration<double>(idle_s))
         break;
