@@ -16,6 +16,7 @@ option(SBLIMP_WITH_DDS "Build idl/ and everything that speaks DDS" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+add_subdirectory(common)
 add_subdirectory(core)
 add_subdirectory(config)
 if(SBLIMP_WITH_DDS)

@@ -36,6 +36,7 @@ function(sblimp_add_gtest)
 endfunction()
 
 add_subdirectory(support)
+add_subdirectory(common)
 add_subdirectory(core)
 add_subdirectory(config)
 if(SBLIMP_WITH_DDS)

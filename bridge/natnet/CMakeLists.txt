@@ -18,7 +18,7 @@ add_library(sblimp::natnet ALIAS sblimp_natnet)
 target_include_directories(sblimp_natnet
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(sblimp_natnet PUBLIC Eigen3::Eigen PRIVATE sblimp_warnings)
+target_link_libraries(sblimp_natnet PUBLIC Eigen3::Eigen PRIVATE sblimp::common sblimp_warnings)
 
 # sblimp_natnet_udp: the NatNet client's sockets (POSIX UDP, multicast or
 # unicast, the command port), kept out of sblimp_natnet so the decoder and

@@ -10,6 +10,6 @@ add_library(sblimp::bridge_node ALIAS sblimp_bridge_node)
 target_include_directories(sblimp_bridge_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sblimp_bridge_node
   PUBLIC sblimp::connection sblimp::idl sblimp::config
-  PRIVATE spdlog::spdlog sblimp_warnings)
+  PRIVATE sblimp::common spdlog::spdlog sblimp_warnings)
 add_executable(sblimp-bridge tools/sblimp_bridge.cpp)
 target_link_libraries(sblimp-bridge PRIVATE sblimp_bridge_node CLI11::CLI11 spdlog::spdlog sblimp_warnings)

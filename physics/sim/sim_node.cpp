@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "sblimp/common/json_string.h"
 #include "sim_topics.h"
 
 namespace sblimp::sim {
@@ -630,8 +631,8 @@ std::string SimRunSummary::Text() const {
 std::string SimRunSummary::Json() const {
   std::ostringstream o;
   o.precision(9);
-  o << "{\n  \"mode\": \"" << ToString(mode) << "\",\n  \"world\": \"" << world
-    << "\",\n  \"seed\": " << seed << ",\n  \"ticks\": " << ticks
+  o << "{\n  \"mode\": \"" << ToString(mode) << "\",\n  \"world\": " << common::JsonQuoted(world)
+    << ",\n  \"seed\": " << seed << ",\n  \"ticks\": " << ticks
     << ",\n  \"physics_steps\": " << physics_steps << ",\n  \"sim_time_s\": " << sim_time_s
     << ",\n  \"wall_time_s\": " << wall_time_s << ",\n  \"real_time_factor\": " << real_time_factor
     << ",\n  \"missed_ticks\": " << missed_ticks

@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "sblimp/bridge/bridge_topics.h"
+#include "sblimp/common/json_string.h"
 #include "sblimp/crtp/codec.h"
 #include "sblimp/crtp/quantize.h"
 #include "sblimp/link/crtp_link.h"
@@ -64,15 +65,6 @@ std::string GroupKey(const BridgeVehicle& v) {
 std::uint8_t PackedItemId(const BridgeVehicle& v) {
   if (const auto* r = std::get_if<link::RadioUri>(&v.uri)) return r->address[4];
   return static_cast<std::uint8_t>(v.id & 0xFF);
-}
-
-std::string JsonEscaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out;
 }
 
 constexpr std::int64_t kEstopResend_ns = 500'000'000;  // UDP may drop it; the firmware latches
@@ -660,9 +652,10 @@ std::string BridgeRunSummary::Json() const {
     << ", \"latency_count\": " << latency_count << ", \"vehicles\": [";
   for (std::size_t i = 0; i < vehicles.size(); ++i) {
     const BridgeVehicleSummary& v = vehicles[i];
-    o << (i ? ", " : "") << "{\"id\": " << v.id << ", \"uri\": \"" << v.uri << "\", \"state\": \""
-      << v.state << "\", \"reason\": \"" << JsonEscaped(v.reason)
-      << "\", \"protocol_version\": " << v.protocol_version
+    o << (i ? ", " : "") << "{\"id\": " << v.id << ", \"uri\": " << common::JsonQuoted(v.uri)
+      << ", \"state\": " << common::JsonQuoted(v.state)
+      << ", \"reason\": " << common::JsonQuoted(v.reason)
+      << ", \"protocol_version\": " << v.protocol_version
       << ", \"connects\": " << v.connects << ", \"reconnects\": " << v.reconnects
       << ", \"log_stalls\": " << v.log_stalls
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded

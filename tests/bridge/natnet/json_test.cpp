@@ -99,17 +99,5 @@ TEST(NatNetJson, ServerInfo) {
             "\"frame_layout\":\"unsupported\"}");
 }
 
-TEST(NatNetJson, StringsAreEscapedAndAlwaysValidUtf8) {
-  std::string out;
-  AppendJsonString(&out, std::string("a\"b\\c\n\x01", 7));
-  EXPECT_EQ(out, "\"a\\\"b\\\\c\\u000a\\u0001\"");
-  out.clear();
-  AppendJsonString(&out, "caf\xc3\xa9");  // valid UTF-8 passes through
-  EXPECT_EQ(out, "\"caf\xc3\xa9\"");
-  out.clear();
-  AppendJsonString(&out, "\xff\xc3(\xe0\x80\x80\xed\xa0\x80");  // invalid, overlong, surrogate
-  EXPECT_EQ(out, "\"\\ufffd\\ufffd(\\ufffd\\ufffd\\ufffd\\ufffd\\ufffd\\ufffd\"");
-}
-
 }  // namespace
 }  // namespace sblimp::natnet

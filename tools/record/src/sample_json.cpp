@@ -4,30 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sblimp/common/json_string.h"
+
 namespace sblimp::record {
 
-void AppendJsonString(std::string* out, const char* text) {
-  out->push_back('"');
-  for (const char* p = text; *p != '\0'; ++p) {
-    const auto c = static_cast<unsigned char>(*p);
-    switch (c) {
-      case '"': *out += "\\\""; break;
-      case '\\': *out += "\\\\"; break;
-      case '\n': *out += "\\n"; break;
-      case '\r': *out += "\\r"; break;
-      case '\t': *out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-          *out += buf;
-        } else {
-          out->push_back(static_cast<char>(c));
-        }
-    }
-  }
-  out->push_back('"');
-}
+using common::AppendJsonString;
 
 void JsonVisitor::key(const char* name) {
   if (!first_.empty()) {

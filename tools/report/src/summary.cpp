@@ -12,6 +12,7 @@
 #include <sstream>
 #include <vector>
 
+#include "sblimp/common/json_string.h"
 #include "sblimp/report/report.h"
 
 namespace sblimp::report {
@@ -175,23 +176,6 @@ std::string JsonNumber(double x) {
   return b;
 }
 
-std::string Quote(const std::string& t) {
-  std::string q = "\"";
-  for (char c : t) {
-    if (c == '"' || c == '\\') {
-      q += '\\';
-      q += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      q += b;
-    } else {
-      q += c;
-    }
-  }
-  return q + "\"";
-}
-
 std::string VehicleJson(const VehicleScore& v, bool with_id) {
   std::ostringstream o;
   o << "{";
@@ -322,12 +306,13 @@ std::string SummaryJson(const RunScore& score) {
     o << "null";
   } else {
     const SimSummary& s = *score.sim;
-    o << "{\"mode\": " << Quote(s.mode) << ", \"world\": " << Quote(s.world) << ", \"seed\": " << s.seed
+    o << "{\"mode\": " << common::JsonQuoted(s.mode)
+      << ", \"world\": " << common::JsonQuoted(s.world) << ", \"seed\": " << s.seed
       << ", \"ticks\": " << s.ticks << ", \"sim_time_s\": " << JsonNumber(s.sim_time_s)
       << ", \"wall_time_s\": " << JsonNumber(s.wall_time_s)
       << ", \"real_time_factor\": " << JsonNumber(s.real_time_factor)
       << ", \"missed_ticks\": " << s.missed_ticks << ", \"contacts\": " << s.contacts
-      << ", \"truth_digest\": " << Quote(s.truth_digest) << ", \"vehicles\": [";
+      << ", \"truth_digest\": " << common::JsonQuoted(s.truth_digest) << ", \"vehicles\": [";
     for (std::size_t i = 0; i < s.vehicles.size(); ++i) {
       const SimSummary::Vehicle& v = s.vehicles[i];
       o << (i ? ", " : "") << "{\"id\": " << v.id << ", \"contacts\": " << v.contacts

@@ -47,9 +47,5 @@ std::string FormatFrameJson(const Frame& frame, const FrameJsonOptions& options)
 ///  "multicast":B,"multicast_group":"239.255.42.99"]}
 std::string FormatServerInfoJson(const ServerInfo& info);
 
-/// Appends s as a JSON string literal: quotes and backslashes escaped, control
-/// characters as \u00XX, well-formed UTF-8 passed through, any other byte
-/// as \ufffd (so the output is valid JSON whatever the wire sent).
-void AppendJsonString(std::string* out, std::string_view s);
 
 }  // namespace sblimp::natnet

@@ -53,9 +53,6 @@ class JsonVisitor {
   std::vector<bool> first_;  // per open container: nothing written yet
 };
 
-/// Appends `text` to `out` as a JSON string literal (quoted, escaped).
-void AppendJsonString(std::string* out, const char* text);
-
 /// The whole sample as one JSON object (no newline).
 template <typename T>
 std::string ToJson(const T& sample) {
