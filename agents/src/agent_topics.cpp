@@ -3,15 +3,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sblimp/dds/vectors.h"
+
 namespace sblimp::agents {
 namespace {
-
-bool Finite(const sblimp_Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-sblimp_Vec3 V(const Eigen::Vector3d& v) { return sblimp_Vec3{v.x(), v.y(), v.z()}; }
-sblimp_Quat Q(const Eigen::Quaterniond& q) { return sblimp_Quat{q.w(), q.x(), q.y(), q.z()}; }
 
 core::Status Reject(Rejection kind, const char* field, const char* reason, Rejection* why) {
   *why = kind;
@@ -48,13 +43,13 @@ core::Status FromMocapPose(const sblimp_MocapPose& in, std::uint16_t vehicle_id,
     return Reject(Rejection::kUnknownVehicle, "vehicle_id", "not this vehicle", why);
   if (!in.tracking_valid)
     return Reject(Rejection::kTrackingInvalid, "tracking_valid", "body not tracked", why);
-  if (!Finite(in.p_WB)) return Reject(Rejection::kNonFinite, "p_WB", "must be finite", why);
-  const Eigen::Quaterniond q(in.q_WB.w, in.q_WB.x, in.q_WB.y, in.q_WB.z);
-  if (!q.coeffs().allFinite()) return Reject(Rejection::kNonFinite, "q_WB", "must be finite", why);
+  if (!dds::AllFinite(in.p_WB)) return Reject(Rejection::kNonFinite, "p_WB", "must be finite", why);
+  if (!dds::AllFinite(in.q_WB)) return Reject(Rejection::kNonFinite, "q_WB", "must be finite", why);
+  const Eigen::Quaterniond q = dds::ToEigen(in.q_WB);
   if (std::abs(q.norm() - 1.0) > 1e-3)
     return Reject(Rejection::kOutOfRange, "q_WB", "must be a unit quaternion", why);
   out->capture_ns = in.capture_ns;
-  out->p_W_m = Eigen::Vector3d(in.p_WB.x, in.p_WB.y, in.p_WB.z);
+  out->p_W_m = dds::ToEigen(in.p_WB);
   out->q_WB = q.normalized();
   out->tracking_valid = true;
   return core::Status::Ok();
@@ -64,11 +59,13 @@ core::Status FromImu(const sblimp_Imu& in, std::uint16_t vehicle_id, core::ImuMe
                      Rejection* why) {
   if (in.vehicle_id != vehicle_id)
     return Reject(Rejection::kUnknownVehicle, "vehicle_id", "not this vehicle", why);
-  if (!Finite(in.gyro_B)) return Reject(Rejection::kNonFinite, "gyro_B", "must be finite", why);
-  if (!Finite(in.accel_B)) return Reject(Rejection::kNonFinite, "accel_B", "must be finite", why);
+  if (!dds::AllFinite(in.gyro_B))
+    return Reject(Rejection::kNonFinite, "gyro_B", "must be finite", why);
+  if (!dds::AllFinite(in.accel_B))
+    return Reject(Rejection::kNonFinite, "accel_B", "must be finite", why);
   out->stamp_ns = in.header.stamp_ns;
-  out->gyro_B_radps = Eigen::Vector3d(in.gyro_B.x, in.gyro_B.y, in.gyro_B.z);
-  out->accel_B_mps2 = Eigen::Vector3d(in.accel_B.x, in.accel_B.y, in.accel_B.z);
+  out->gyro_B_radps = dds::ToEigen(in.gyro_B);
+  out->accel_B_mps2 = dds::ToEigen(in.accel_B);
   return core::Status::Ok();
 }
 
@@ -94,7 +91,7 @@ void ToVelocitySetpoint(std::uint16_t vehicle_id, std::int64_t t_ns,
                         const core::FlightComputerOutput& in, sblimp_VelocitySetpoint* out) {
   out->header.stamp_ns = t_ns;
   out->vehicle_id = vehicle_id;
-  out->v_WB_W = V(in.velocity_setpoint.v_W_mps);
+  out->v_WB_W = dds::ToVec3(in.velocity_setpoint.v_W_mps);
   out->yaw_rad = in.velocity_setpoint.yaw_rad;
   out->yaw_rate_radps = in.velocity_setpoint.yaw_rate_radps;
 }
@@ -103,10 +100,11 @@ void ToFullStateSetpoint(std::uint16_t vehicle_id, std::int64_t t_ns,
                          const core::FlightComputerOutput& in, sblimp_FullStateSetpoint* out) {
   out->header.stamp_ns = t_ns;
   out->vehicle_id = vehicle_id;
-  out->p_WB = V(in.reference.p_W_m);
-  out->v_WB_W = V(in.reference.v_W_mps);
-  out->a_WB_W = V(in.reference.a_W_mps2);
-  out->q_WB = Q(Eigen::Quaterniond(Eigen::AngleAxisd(in.reference.yaw_rad, Eigen::Vector3d::UnitZ())));
+  out->p_WB = dds::ToVec3(in.reference.p_W_m);
+  out->v_WB_W = dds::ToVec3(in.reference.v_W_mps);
+  out->a_WB_W = dds::ToVec3(in.reference.a_W_mps2);
+  out->q_WB = dds::ToQuat(
+      Eigen::Quaterniond(Eigen::AngleAxisd(in.reference.yaw_rad, Eigen::Vector3d::UnitZ())));
   out->w_WB_B = sblimp_Vec3{0, 0, in.reference.yaw_rate_radps};
 }
 
@@ -116,11 +114,11 @@ void ToStateEstimate(std::uint16_t vehicle_id, std::uint64_t tick, std::int64_t 
   out->header.stamp_ns = t_ns;
   out->vehicle_id = vehicle_id;
   out->tick = tick;
-  out->p_WB = V(e.state.p_W_m);
-  out->v_WB_W = V(e.state.v_W_mps);
-  out->q_WB = Q(e.state.q_WB);
-  out->w_WB_B = V(e.state.w_B_radps);
-  out->gyro_bias_B = V(e.gyro_bias_B_radps);
+  out->p_WB = dds::ToVec3(e.state.p_W_m);
+  out->v_WB_W = dds::ToVec3(e.state.v_W_mps);
+  out->q_WB = dds::ToQuat(e.state.q_WB);
+  out->w_WB_B = dds::ToVec3(e.state.w_B_radps);
+  out->gyro_bias_B = dds::ToVec3(e.gyro_bias_B_radps);
   out->buoyancy_N = e.buoyancy_N;
   for (int i = 0; i < 12; ++i) out->covariance_diag[i] = e.covariance_diag(i);
   out->covariance_diag[12] = 0;

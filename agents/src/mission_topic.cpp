@@ -4,10 +4,15 @@
 #include <cstring>
 #include <type_traits>
 
+#include "sblimp/dds/vectors.h"
+
 namespace sblimp::agents {
 namespace {
 
 using core::Status;
+using dds::AllFinite;
+using dds::ToEigen;
+using dds::ToVec3;
 
 constexpr double kPi = 3.14159265358979323846;
 // A normal counts as an axis when its other components are below this.
@@ -20,16 +25,10 @@ Status NotRepresentable(const char* field) {
   return Status::Reject(field, kReasonNotRepresentable);
 }
 
-bool Finite(const sblimp_Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-sblimp_Vec3 Vec(const Eigen::Vector3d& v) { return sblimp_Vec3{v.x(), v.y(), v.z()}; }
-Eigen::Vector3d Vec(const sblimp_Vec3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
-
 // Every double of the sample, whatever the kind.
 Status CheckAllFinite(const sblimp_Mission& m) {
-  if (!Finite(m.centre_W)) return NotFinite("mission.centre_W");
-  if (!Finite(m.normal_W)) return NotFinite("mission.normal_W");
+  if (!AllFinite(m.centre_W)) return NotFinite("mission.centre_W");
+  if (!AllFinite(m.normal_W)) return NotFinite("mission.normal_W");
   if (!std::isfinite(m.radius_m)) return NotFinite("mission.radius_m");
   if (!std::isfinite(m.speed_start_mps)) return NotFinite("mission.speed_start_mps");
   if (!std::isfinite(m.speed_end_mps)) return NotFinite("mission.speed_end_mps");
@@ -43,7 +42,7 @@ Status CheckAllFinite(const sblimp_Mission& m) {
     return Inconsistent("mission.waypoints");
   for (std::uint32_t i = 0; i < m.waypoints._length; ++i) {
     const sblimp_Waypoint& w = m.waypoints._buffer[i];
-    if (!Finite(w.p_W)) return NotFinite("mission.waypoints.p_W");
+    if (!AllFinite(w.p_W)) return NotFinite("mission.waypoints.p_W");
     if (!std::isfinite(w.yaw_rad)) return NotFinite("mission.waypoints.yaw_rad");
     if (!std::isfinite(w.hold_s)) return NotFinite("mission.waypoints.hold_s");
   }
@@ -107,7 +106,7 @@ Status RequireFixedYaw(const core::YawSpec& yaw) {
 
 Status Encode(const core::HoverSpec& s, MissionSample* out) {
   out->mission.kind = sblimp_MISSION_KIND_HOVER;
-  out->mission.centre_W = Vec(s.p_W_m);
+  out->mission.centre_W = ToVec3(s.p_W_m);
   out->mission.yaw_rad = s.yaw_rad;
   return Status::Ok();
 }
@@ -117,7 +116,7 @@ Status Encode(const core::CircleSpec& s, MissionSample* out) {
   if (Status st = RequireFixedYaw(s.yaw); !st) return st;
   sblimp_Mission& m = out->mission;
   m.kind = sblimp_MISSION_KIND_CIRCLE;
-  m.centre_W = Vec(s.center_W_m);
+  m.centre_W = ToVec3(s.center_W_m);
   m.normal_W = AxisVector(PlaneAxis(s.plane), static_cast<int>(s.direction));
   m.radius_m = s.radius_m;
   m.speed_start_mps = m.speed_end_mps = s.speed_mps;
@@ -148,7 +147,7 @@ Status Encode(const core::FigureEightSpec& s, MissionSample* out) {
   if (Status st = RequireFixedYaw(s.yaw); !st) return st;
   sblimp_Mission& m = out->mission;
   m.kind = sblimp_MISSION_KIND_FIGURE_EIGHT;
-  m.centre_W = Vec(s.center_W_m);
+  m.centre_W = ToVec3(s.center_W_m);
   m.radius_m = s.half_width_m;
   m.speed_start_mps = m.speed_end_mps =
       FigureEightPerimeter_m(s.half_width_m, s.half_height_m) / s.period_s;
@@ -166,7 +165,7 @@ Status Encode(const core::WaypointsSpec& s, MissionSample* out) {
   out->waypoints.assign(s.points_W_m.size(), sblimp_Waypoint{});
   for (std::size_t i = 0; i < s.points_W_m.size(); ++i) {
     sblimp_Waypoint& w = out->waypoints[i];
-    w.p_W = Vec(s.points_W_m[i]);
+    w.p_W = ToVec3(s.points_W_m[i]);
     w.yaw_rad = (i == 0 || s.segment_yaw_rad.empty()) ? s.yaw.yaw_rad : s.segment_yaw_rad[i - 1];
     w.hold_s = 0.0;
   }
@@ -177,7 +176,7 @@ Status Encode(const core::WaypointsSpec& s, MissionSample* out) {
 
 Status DecodeHover(const sblimp_Mission& m, core::TrajectorySpec* spec) {
   core::HoverSpec s;
-  s.p_W_m = Vec(m.centre_W);
+  s.p_W_m = ToEigen(m.centre_W);
   s.yaw_rad = m.yaw_rad;
   *spec = s;
   return Status::Ok();
@@ -190,7 +189,7 @@ Status DecodeCircle(const sblimp_Mission& m, core::TrajectorySpec* spec) {
   s.plane = axis == 2 ? core::CirclePlane::kXY
                       : (axis == 1 ? core::CirclePlane::kXZ : core::CirclePlane::kYZ);
   s.direction = sign > 0 ? core::TurnDirection::kPositive : core::TurnDirection::kNegative;
-  s.center_W_m = Vec(m.centre_W);
+  s.center_W_m = ToEigen(m.centre_W);
   s.radius_m = m.radius_m;
   if (Status st = ConstantSpeed(m, &s.speed_mps); !st) return st;
   s.start_phase_rad = 0.0;
@@ -225,7 +224,7 @@ Status DecodeFigureEight(const sblimp_Mission& m, core::TrajectorySpec* spec) {
   if (Status st = ConstantSpeed(m, &speed_mps); !st) return st;
   if (speed_mps <= 0.0) return OutOfRange("mission.speed_start_mps");
   core::FigureEightSpec s;
-  s.center_W_m = Vec(m.centre_W);
+  s.center_W_m = ToEigen(m.centre_W);
   s.half_width_m = m.radius_m;
   s.half_height_m = 0.5 * m.radius_m;
   s.period_s = FigureEightPerimeter_m(s.half_width_m, s.half_height_m) / speed_mps;
@@ -244,7 +243,7 @@ Status DecodeWaypoints(const sblimp_Mission& m, core::TrajectorySpec* spec) {
   for (std::uint32_t i = 0; i < n; ++i) {
     const sblimp_Waypoint& w = m.waypoints._buffer[i];
     if (w.hold_s != 0.0) return NotRepresentable("mission.waypoints.hold_s");
-    s.points_W_m.push_back(Vec(w.p_W));
+    s.points_W_m.push_back(ToEigen(w.p_W));
     if (w.yaw_rad != m.waypoints._buffer[0].yaw_rad) same_yaw = false;
   }
   s.yaw = core::YawSpec{core::YawMode::kFixed, m.waypoints._buffer[0].yaw_rad};

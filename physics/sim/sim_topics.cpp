@@ -1,11 +1,9 @@
 #include "sim_topics.h"
 
+#include "sblimp/dds/vectors.h"
+
 namespace sblimp::sim {
 namespace {
-
-sblimp_Vec3 V(const Eigen::Vector3d& v) { return sblimp_Vec3{v.x(), v.y(), v.z()}; }
-
-sblimp_Quat Q(const Eigen::Quaterniond& q) { return sblimp_Quat{q.w(), q.x(), q.y(), q.z()}; }
 
 sblimp_BodyRef Body(const physics::BodyRef& b) {
   sblimp_BodyRef out{};
@@ -22,8 +20,8 @@ void ToMocapPose(std::uint16_t vehicle_id, const physics::MocapSample& in, sblim
   out->vehicle_id = vehicle_id;
   out->capture_ns = in.capture_ns;
   out->frame_number = static_cast<std::uint32_t>(in.seq);
-  out->p_WB = V(in.p_W_m);
-  out->q_WB = Q(in.q_WB);
+  out->p_WB = dds::ToVec3(in.p_W_m);
+  out->q_WB = dds::ToQuat(in.q_WB);
   out->tracking_valid = in.tracking_valid;
   out->marker_error_m = 0;
 }
@@ -31,8 +29,8 @@ void ToMocapPose(std::uint16_t vehicle_id, const physics::MocapSample& in, sblim
 void ToImu(std::uint16_t vehicle_id, const physics::ImuSample& in, sblimp_Imu* out) {
   out->header.stamp_ns = in.stamp_ns;
   out->vehicle_id = vehicle_id;
-  out->gyro_B = V(in.gyro_B_radps);
-  out->accel_B = V(in.accel_B_mps2);
+  out->gyro_B = dds::ToVec3(in.gyro_B_radps);
+  out->accel_B = dds::ToVec3(in.accel_B_mps2);
 }
 
 void ToGroundTruth(std::uint16_t vehicle_id, std::int64_t t_ns,
@@ -40,14 +38,14 @@ void ToGroundTruth(std::uint16_t vehicle_id, std::int64_t t_ns,
                    sblimp_GroundTruth* out) {
   out->header.stamp_ns = t_ns;
   out->vehicle_id = vehicle_id;
-  out->p_WB = V(in.truth.p_W_m);
-  out->q_WB = Q(in.truth.q_WB);
-  out->v_WB_W = V(in.truth.v_W_mps);
-  out->w_WB_B = V(in.truth.w_B_radps);
-  out->a_WB_W = V(in.accel_W_mps2);
+  out->p_WB = dds::ToVec3(in.truth.p_W_m);
+  out->q_WB = dds::ToQuat(in.truth.q_WB);
+  out->v_WB_W = dds::ToVec3(in.truth.v_W_mps);
+  out->w_WB_B = dds::ToVec3(in.truth.w_B_radps);
+  out->a_WB_W = dds::ToVec3(in.accel_W_mps2);
   for (int i = 0; i < 4; ++i) out->thrust_N[i] = in.truth.thrust_N(i);
   out->buoyancy_N = true_params.buoyancy.f_b_N;
-  out->wind_W = V(in.wind_W_mps);
+  out->wind_W = dds::ToVec3(in.wind_W_mps);
 }
 
 void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int64_t t_ns,
@@ -57,8 +55,8 @@ void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int
   out->contact_id = contact_id;
   out->body_a = Body(in.a);
   out->body_b = Body(in.b);
-  out->point_W = V(in.point_W_m);
-  out->normal_W = V(in.normal_W);
+  out->point_W = dds::ToVec3(in.point_W_m);
+  out->normal_W = dds::ToVec3(in.normal_W);
   out->normal_speed_mps = in.closing_speed_mps;
   out->impulse_Ns = in.impulse_Ns;
 }

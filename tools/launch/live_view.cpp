@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "sblimp/dds/vectors.h"
+
 namespace sblimp::launch {
 namespace {
 
@@ -80,7 +82,7 @@ void LiveView::Update() {
   while (m.truth.take(m.truth_buffer) > 0) {
     for (const sblimp_GroundTruth& g : m.truth_buffer) {
       BlimpView& b = m.blimps[g.vehicle_id];
-      b.p_W_m = Eigen::Vector3d(g.p_WB.x, g.p_WB.y, g.p_WB.z);
+      b.p_W_m = dds::ToEigen(g.p_WB);
       b.has_truth = true;
     }
     if (m.truth_buffer.size() < m.truth_buffer.capacity()) break;
@@ -88,7 +90,7 @@ void LiveView::Update() {
   while (m.ref.take(m.ref_buffer) > 0) {
     for (const sblimp_FullStateSetpoint& f : m.ref_buffer) {
       BlimpView& b = m.blimps[f.vehicle_id];
-      b.ref_W_m = Eigen::Vector3d(f.p_WB.x, f.p_WB.y, f.p_WB.z);
+      b.ref_W_m = dds::ToEigen(f.p_WB);
       b.has_ref = true;
       if (b.has_truth) {
         b.sum_error_m += (b.p_W_m - b.ref_W_m).norm();

@@ -5,6 +5,7 @@
 #include <deque>
 
 #include "sblimp/dds/dds.h"
+#include "sblimp/dds/vectors.h"
 
 namespace sblimp::mocap {
 namespace {
@@ -65,8 +66,8 @@ void MocapTopics::Publish(const natnet::RoutedFrame& frame) {
       s.vehicle_id = v.id;
       s.capture_ns = frame.capture_ns;
       s.frame_number = frame.frame_number;
-      s.p_WB = sblimp_Vec3{slot.p_W_m.x(), slot.p_W_m.y(), slot.p_W_m.z()};
-      s.q_WB = sblimp_Quat{slot.q_WB.w(), slot.q_WB.x(), slot.q_WB.y(), slot.q_WB.z()};
+      s.p_WB = dds::ToVec3(slot.p_W_m);
+      s.q_WB = dds::ToQuat(slot.q_WB);
       s.tracking_valid = slot.tracking_valid;
       s.marker_error_m = slot.marker_error_m;
       if (v.mocap.write(s) == DDS_RETCODE_OK) {

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "sblimp/crtp/quantize.h"
+#include "sblimp/dds/vectors.h"
 
 namespace sblimp::bridge {
 namespace {
@@ -13,18 +14,13 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kStandardGravity_mps2 = 9.80665;
 
-bool Finite(const sblimp_Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-bool Finite(const sblimp_Quat& q) {
-  return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
-}
+using dds::AllFinite;
 sblimp_Vec3 V(const std::array<float, 3>& a) { return sblimp_Vec3{a[0], a[1], a[2]}; }
 
 }  // namespace
 
 std::optional<crtp::Message> ToVelocityWorld(const sblimp_VelocitySetpoint& in) {
-  if (!Finite(in.v_WB_W) || !std::isfinite(in.yaw_rate_radps)) return std::nullopt;
+  if (!AllFinite(in.v_WB_W) || !std::isfinite(in.yaw_rate_radps)) return std::nullopt;
   crtp::VelocityWorld m;
   m.vx_m_s = static_cast<float>(in.v_WB_W.x);
   m.vy_m_s = static_cast<float>(in.v_WB_W.y);
@@ -34,8 +30,8 @@ std::optional<crtp::Message> ToVelocityWorld(const sblimp_VelocitySetpoint& in) 
 }
 
 std::optional<crtp::Message> ToFullState(const sblimp_FullStateSetpoint& in) {
-  if (!Finite(in.p_WB) || !Finite(in.v_WB_W) || !Finite(in.a_WB_W) || !Finite(in.q_WB) ||
-      !Finite(in.w_WB_B))
+  if (!AllFinite(in.p_WB) || !AllFinite(in.v_WB_W) || !AllFinite(in.a_WB_W) ||
+      !AllFinite(in.q_WB) || !AllFinite(in.w_WB_B))
     return std::nullopt;
   crtp::FullStateSi si;
   si.p_m = {in.p_WB.x, in.p_WB.y, in.p_WB.z};
@@ -49,7 +45,7 @@ std::optional<crtp::Message> ToFullState(const sblimp_FullStateSetpoint& in) {
 }
 
 std::optional<crtp::Message> ToExtPose(const sblimp_MocapPose& in) {
-  if (!in.tracking_valid || !Finite(in.p_WB) || !Finite(in.q_WB)) return std::nullopt;
+  if (!in.tracking_valid || !AllFinite(in.p_WB) || !AllFinite(in.q_WB)) return std::nullopt;
   crtp::ExtPose m;
   m.x_m = static_cast<float>(in.p_WB.x);
   m.y_m = static_cast<float>(in.p_WB.y);
@@ -62,7 +58,7 @@ std::optional<crtp::Message> ToExtPose(const sblimp_MocapPose& in) {
 }
 
 std::optional<crtp::Message> ToPackedPose(const sblimp_MocapPose& in, std::uint8_t item_id) {
-  if (!in.tracking_valid || !Finite(in.p_WB) || !Finite(in.q_WB)) return std::nullopt;
+  if (!in.tracking_valid || !AllFinite(in.p_WB) || !AllFinite(in.q_WB)) return std::nullopt;
   auto item = crtp::MakePackedPoseItem(item_id, in.p_WB.x, in.p_WB.y, in.p_WB.z, in.q_WB.x,
                                        in.q_WB.y, in.q_WB.z, in.q_WB.w);
   if (!item) return std::nullopt;
