@@ -11,13 +11,14 @@
 /// takes, and the reference a recorder scores against), StateEstimate and
 /// VehicleStatus (latched; its `ready` flag is the lockstep announcement).
 ///
-/// One tick k (the per-tick function is core::FlightComputer::Tick; this
-/// shell only moves samples):
+/// One tick k (the per-tick function is core::FlightComputer's tick, run
+/// as TickCommand then CompleteEstimate; this shell only moves samples):
 ///   lockstep: the world's SensorTick carries tick k with exactly its
 ///   MocapPose and Imu samples; they are fed to the estimator (IMU first,
 ///   in order; poses are rewound to their capture time inside), a mission
-///   or e-stop that arrived is applied, Tick(t_k), RotorCommand{tick = k},
-///   then the telemetry. Gaps in the samples' Header.seq are counted.
+///   or e-stop that arrived is applied, TickCommand(t_k), RotorCommand{tick
+///   = k}, then CompleteEstimate (the covariance the command did not need)
+///   and the telemetry. Gaps in the samples' Header.seq are counted.
 ///   real time (sblimp-sim in real time, or sblimp-mocap's Tick for a real
 ///   vehicle): samples are fed as they arrive and every Tick is computed
 ///   at once from what is there.
