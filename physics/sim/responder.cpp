@@ -20,7 +20,6 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cstring>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -79,13 +78,8 @@ struct Vehicle {
   // See the file comment.
   bool HearsAndIsHeardByTheWorld() const {
     const std::vector<dds_guid_t> mocap_writers = dds::MatchedWriterParticipants(mocap.handle());
-    for (const dds_guid_t& world : dds::MatchedWriterParticipants(ticks.handle())) {
-      const bool sends_mocap =
-          std::any_of(mocap_writers.begin(), mocap_writers.end(), [&](const dds_guid_t& p) {
-            return std::memcmp(p.v, world.v, sizeof p.v) == 0;
-          });
-      if (sends_mocap && command.matched_reader_of(world)) return true;
-    }
+    for (const dds_guid_t& world : dds::MatchedWriterParticipants(ticks.handle()))
+      if (dds::ContainsGuid(mocap_writers, world) && command.matched_reader_of(world)) return true;
     return false;
   }
 };

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -122,6 +123,13 @@ class Subscriber {
  private:
   Entity entity_;
 };
+
+/// Whether `list` holds the participant (or endpoint) GUID `key`.
+inline bool ContainsGuid(const std::vector<dds_guid_t>& list, const dds_guid_t& key) {
+  return std::any_of(list.begin(), list.end(), [&](const dds_guid_t& g) {
+    return std::memcmp(g.v, key.v, sizeof g.v) == 0;
+  });
+}
 
 namespace detail {
 /// The participants of the endpoints matched to `entity` right now, via

@@ -10,9 +10,7 @@
 
 #include <dds/dds.h>
 
-#include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
 #include "sblimp/dds/entity.h"
@@ -62,12 +60,10 @@ class Writer {
   /// right now (e.g. an agent's, found with MatchedWriterParticipant).
   /// Discovery only, as matched_readers().
   bool matched_reader_of(const dds_guid_t& participant_key) const {
-    const std::vector<dds_guid_t> readers =
-        detail::MatchedParticipants(entity_.get(), matched_readers(),
-                                    dds_get_matched_subscriptions, dds_get_matched_subscription_data);
-    return std::any_of(readers.begin(), readers.end(), [&](const dds_guid_t& p) {
-      return std::memcmp(p.v, participant_key.v, sizeof p.v) == 0;
-    });
+    return ContainsGuid(
+        detail::MatchedParticipants(entity_.get(), matched_readers(), dds_get_matched_subscriptions,
+                                    dds_get_matched_subscription_data),
+        participant_key);
   }
   /// The sequence number the next write() will stamp.
   std::uint64_t next_seq() const noexcept { return next_seq_; }
