@@ -139,20 +139,17 @@ PoseEstimator::StepTerms PoseEstimator::TermsFor(const Nominal& x, const ImuMeas
   return t;
 }
 
-void PoseEstimator::PredictNominal(Nominal* x, const ImuMeasurement& u, double dt) const {
+void PoseEstimator::PredictNominal(Nominal* x, const StepTerms& t, double dt) const {
   if (!(dt > 0)) return;
-  const StepTerms t = TermsFor(*x, u, dt);
   const Eigen::Vector3d a_W = t.R * t.f_B + g_W_;
   x->p_W_m += x->v_W_mps * dt + 0.5 * dt * dt * a_W;
   x->v_W_mps += a_W * dt;
   x->q_WB = (x->q_WB * t.dq).normalized();
 }
 
-void PoseEstimator::PredictCovariance(const Nominal& x, ErrorStateCovariance* P,
-                                      const ImuMeasurement& u, double dt,
+void PoseEstimator::PredictCovariance(const StepTerms& t, ErrorStateCovariance* P, double dt,
                                       double imu_period_s) const {
   if (!(dt > 0)) return;
-  const StepTerms t = TermsFor(x, u, dt);
   // P <- F P F^T with F's block structure (rows dp, dv, dtheta, db_g, db_a):
   //   dp' = dp + dt dv
   //   dv' = dv + A dtheta + B db_a,   A = -R [f_B]x dt, B = -R dt
@@ -200,9 +197,9 @@ void PoseEstimator::CatchUpCovariance(int i) const {
     const std::int64_t from_ns = from_fused ? fused_.stamp_ns : before.stamp_ns;
     ErrorStateCovariance& P = CovarianceAt(k);
     P = from_fused ? fused_.P : CovarianceAt(k - 1);
+    const double dt = ToS(EntryAt(k).stamp_ns - from_ns);
     if (before.has_imu)
-      PredictCovariance(x, &P, before.imu, ToS(EntryAt(k).stamp_ns - from_ns),
-                        before.imu_period_s);
+      PredictCovariance(TermsFor(x, before.imu, dt), &P, dt, before.imu_period_s);
     covariance_valid_ = k;
     covariance_from_fused_ = false;
   }
@@ -329,8 +326,10 @@ Status PoseEstimator::OnImu(const ImuMeasurement& imu) {
   if (initialised_) {
     // The held sample's interval is now known: it ends at this one.
     if (have_imu_) EntryAt(size_ - 1).imu_period_s = imu_period_s_;
-    if (have_imu_ && imu.stamp_ns > stamp_ns_)
-      PredictNominal(&x_, held_imu_, ToS(imu.stamp_ns - stamp_ns_));
+    if (have_imu_ && imu.stamp_ns > stamp_ns_) {
+      const double dt = ToS(imu.stamp_ns - stamp_ns_);
+      PredictNominal(&x_, TermsFor(x_, held_imu_, dt), dt);
+    }
     const bool advanced = imu.stamp_ns > stamp_ns_;
     if (advanced) stamp_ns_ = imu.stamp_ns;
     held_imu_ = imu;
@@ -392,8 +391,9 @@ Status PoseEstimator::OnPose(const PoseMeasurement& pose) {
   ErrorStateCovariance P = from_fused ? fused_.P : CovarianceAt(j);
   if (base.has_imu) {
     const double dt = ToS(pose.capture_ns - (from_fused ? fused_.stamp_ns : base.stamp_ns));
-    PredictCovariance(x, &P, base.imu, dt, base.imu_period_s);
-    PredictNominal(&x, base.imu, dt);
+    const StepTerms t = TermsFor(x, base.imu, dt);
+    PredictCovariance(t, &P, dt, base.imu_period_s);
+    PredictNominal(&x, t, dt);
   }
 
   if (!Fuse(pose, &x, &P)) {
@@ -430,7 +430,8 @@ Status PoseEstimator::OnPose(const PoseMeasurement& pose) {
     bool has_u = base.has_imu;
     for (int i = j + 1; i < size_; ++i) {
       Entry& e = EntryAt(i);
-      if (has_u) PredictNominal(&x, *u, ToS(e.stamp_ns - t));
+      const double dt = ToS(e.stamp_ns - t);
+      if (has_u) PredictNominal(&x, TermsFor(x, *u, dt), dt);
       e.x = x;
       t = e.stamp_ns;
       u = &e.imu;

@@ -237,7 +237,7 @@ class PoseEstimator {
     bool has_imu = false;
     /// [s] the held sample's whole interval (its spacing to the next
     /// sample, or the last spacing seen while it is the newest): the
-    /// noise of any part of it is drawn over this (see Predict).
+    /// noise of any part of it is drawn over this (see PredictCovariance).
     double imu_period_s = 0;
   };
   /// The filter just after a fuse, at the pose's capture time.
@@ -254,11 +254,13 @@ class PoseEstimator {
     Eigen::Quaterniond dq;  ///< Exp(w_B dt)
   };
 
+  /// The terms of x's step over dt_s with u held; a step that moves both
+  /// the state and its covariance computes them once.
   StepTerms TermsFor(const Nominal& x, const ImuMeasurement& u, double dt_s) const;
-  void PredictNominal(Nominal* x, const ImuMeasurement& u, double dt_s) const;
-  /// P over dt_s from the state x (before its step) with u held.
-  void PredictCovariance(const Nominal& x, ErrorStateCovariance* P, const ImuMeasurement& u,
-                         double dt_s, double imu_period_s) const;
+  void PredictNominal(Nominal* x, const StepTerms& t, double dt_s) const;
+  /// P over dt_s with the terms of the state's step from its start.
+  void PredictCovariance(const StepTerms& t, ErrorStateCovariance* P, double dt_s,
+                         double imu_period_s) const;
   /// Fuses `pose` into (x, P); returns false when gated.
   bool Fuse(const PoseMeasurement& pose, Nominal* x, ErrorStateCovariance* P) const;
   void Initialise(const PoseMeasurement& pose);
