@@ -7,6 +7,11 @@
      other one each 0.8 lease, N^2 packets; with 51 participants a 2 s lease
      took a third of the CPU (50 agents in lockstep 1.0-1.3x real time,
      1.4-1.8x with 5 s).
+     A deleted reliable writer lingers until its readers acknowledge what it
+     wrote, by default up to 1 s: a process whose peers died first (the
+     launcher killed, every child stopping at once) took 2 s to exit;
+     300 ms keeps a stop within a second, and live peers on loopback
+     acknowledge in well under that.
      Select it with CYCLONEDDS_URI=file://$PWD/deploy/cyclonedds/loopback.xml -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
@@ -24,5 +29,8 @@
       </Peers>
       <LeaseDuration>5s</LeaseDuration>
     </Discovery>
+    <Internal>
+      <WriterLingerDuration>300ms</WriterLingerDuration>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -38,3 +38,24 @@ if(SBLIMP_WITH_DDS)
     SBLIMP_REPORT_PATH="$<TARGET_FILE:sblimp-report>")
   add_dependencies(tools_report_test sblimp-report)
 endif()
+
+if(SBLIMP_WITH_DDS)
+  # sblimp-launch as processes: a SIGKILLed launcher leaves no child behind
+  # and a closed recording. DDS domains 200..
+  sblimp_add_gtest(NAME tools_launch_test SOURCES launch_test.cpp
+    LIBS sblimp_record LABELS "scenario;dds" DDS_DOMAIN 200)
+  target_compile_definitions(tools_launch_test PRIVATE
+    SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
+    SBLIMP_SIM_PATH="$<TARGET_FILE:sblimp-sim>"
+    SBLIMP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/tests/scenarios"
+    SBLIMP_SWARMS_DIR="${PROJECT_SOURCE_DIR}/deploy/swarms"
+    SBLIMP_LAUNCH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/launch_runs")
+  add_dependencies(tools_launch_test sblimp-launch sblimp-sim)
+  # Several lockstep processes per case: one at a time on a busy machine.
+  set(launch_serial "${CMAKE_CURRENT_BINARY_DIR}/launch_serial.cmake")
+  file(WRITE ${launch_serial}
+    "if(tools_launch_test_TESTS)\n"
+    "  set_tests_properties(\${tools_launch_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${launch_serial})
+endif()

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +24,7 @@ pid_t Children::Spawn(const ChildSpec& spec) {
   std::vector<char*> argv;
   for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const pid_t launcher = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(log);
@@ -32,6 +34,18 @@ pid_t Children::Spawn(const ChildSpec& spec) {
     // The child: its own process group, so a Ctrl-C on the terminal reaches
     // only the launcher, which then stops the children in order.
     ::setpgid(0, 0);
+    // No orphans: the child gets SIGTERM (and stops cleanly) when the
+    // launcher dies by any signal, SIGKILL included. The death signal is
+    // tied to the thread that forked: Spawn runs on the launcher's main
+    // thread only. A launcher already gone before prctl is caught by the
+    // parent check (we were reparented); SIGTERM's default action from here
+    // on, so one arriving before exec ends the child instead of running
+    // the launcher's handler in it.
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    ::sigaction(SIGTERM, &dfl, nullptr);
+    ::sigaction(SIGINT, &dfl, nullptr);
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != launcher) ::_exit(125);
     ::dup2(log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);
     ::execv(argv[0], argv.data());

@@ -5,7 +5,10 @@
 /// environment is the launcher's plus the given variables. Poll() reaps
 /// children that ended and, where a child's policy says so, restarts it
 /// (at most max_restarts times). Stop() asks every child to end (SIGTERM),
-/// waits up to a grace period, then kills what is left (SIGKILL).
+/// waits up to a grace period, then kills what is left (SIGKILL). A child
+/// gets SIGTERM when the launcher dies, however it dies (PR_SET_PDEATHSIG):
+/// call Start and Poll from the main thread only, as the death signal
+/// follows the thread that forked.
 
 #include <sys/types.h>
 

@@ -1,0 +1,167 @@
+// sblimp-launch as processes: a run loses nothing and leaves nothing behind.
+// - The launcher killed by SIGKILL mid-run: every child stops within
+//   seconds (PR_SET_PDEATHSIG), the recorder closes its database, the
+//   world writes its summary, the agents exit on their own.
+// Every case has its own domain (SBLIMP_TEST_DOMAIN + offset, 200..),
+// and every wait polls with a generous deadline.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sblimp/record/record_db.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+int Domain(int offset) {
+  const char* base = std::getenv("SBLIMP_TEST_DOMAIN");
+  return (base != nullptr ? std::atoi(base) : 200) + offset;
+}
+
+fs::path Work(const std::string& name) {
+  const fs::path dir = fs::path(SBLIMP_LAUNCH_TEST_WORK) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+// Starts argv with stdout and stderr into `log`.
+pid_t Start(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  EXPECT_EQ(rc, 0) << "cannot start " << args[0];
+  return rc == 0 ? pid : -1;
+}
+
+std::vector<std::string> Launch(const std::string& swarm, double duration_s, int domain,
+                                const fs::path& out) {
+  return {SBLIMP_LAUNCH_PATH, swarm,    "--headless",     "--duration", std::to_string(duration_s),
+          "--domain",         std::to_string(domain), "--out", out.string()};
+}
+
+bool WaitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!done()) {
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+std::string Read(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+// /proc/PID/stat: "PID (COMM) STATE PPID ...", COMM may hold spaces.
+bool Stat(pid_t pid, char* state, pid_t* ppid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(in, text)) return false;
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream rest(text.substr(close + 1));
+  return static_cast<bool>(rest >> *state >> *ppid);
+}
+
+bool Alive(pid_t pid) {  // a zombie has ended
+  char state = 0;
+  pid_t ppid = 0;
+  return Stat(pid, &state, &ppid) && state != 'Z' && state != 'X';
+}
+
+std::vector<pid_t> ChildrenOf(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = std::atoi(name.c_str());
+    char state = 0;
+    pid_t ppid = 0;
+    if (Stat(pid, &state, &ppid) && ppid == parent && state != 'Z') children.push_back(pid);
+  }
+  return children;
+}
+
+TEST(Launch, KilledLauncherLeavesNoOrphansAndClosesTheRecording) {
+  const fs::path dir = Work("orphans");
+  const pid_t launcher = Start(Launch(SBLIMP_SCENARIOS_DIR "/three.yaml", 600, Domain(0), dir),
+                               dir.string() + ".log");
+  ASSERT_GT(launcher, 0);
+  // Mid-run: all three agents ready and the world ticking.
+  const bool flying = WaitFor(
+      [&] { return Count(Read(dir / "logs" / "sim.log"), "ready at tick") >= 3; },
+      std::chrono::seconds(90));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const std::vector<pid_t> children = ChildrenOf(launcher);
+  ::kill(launcher, SIGKILL);
+  ::waitpid(launcher, nullptr, 0);
+  const auto killed = Clock::now();
+  ASSERT_TRUE(flying) << "the run never started; see " << dir.string() << ".log";
+  EXPECT_EQ(children.size(), 5u) << "record, 3 agents, sim";
+
+  const bool gone = WaitFor(
+      [&] {
+        for (pid_t pid : children)
+          if (Alive(pid)) return false;
+        return true;
+      },
+      std::chrono::seconds(20));
+  const double after_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  std::printf("children of a SIGKILLed launcher: %zu, all ended %.3f s after the kill\n",
+              children.size(), after_s);
+  ASSERT_TRUE(gone) << "children still running 20 s after the launcher was killed";
+  EXPECT_LT(after_s, 2.0) << "the children took too long to stop (goal: within a second)";
+
+  // The recorder's Close ran: one self-contained file, with its end.
+  const fs::path db = dir / "recording.sqlite";
+  EXPECT_TRUE(fs::exists(db));
+  EXPECT_FALSE(fs::exists(db.string() + "-wal")) << "the recording was not closed";
+  EXPECT_FALSE(fs::exists(db.string() + "-shm")) << "the recording was not closed";
+  const auto meta = sblimp::record::RecordDb(db.string()).Meta();
+  EXPECT_EQ(meta.count("end_ns"), 1u) << "no end_ns in the recording's meta";
+  // The world wrote its summary, the agents theirs: each stopped cleanly.
+  EXPECT_NE(Read(dir / "sim_summary.json").find("\"interrupted\": true"), std::string::npos);
+  for (int id : {1, 2, 3})
+    EXPECT_NE(Read(dir / "logs" / ("agent-" + std::to_string(id) + ".log"))
+                  .find("sblimp-agent " + std::to_string(id) + ": "),
+              std::string::npos)
+        << "agent " << id << " did not stop cleanly";
+}
+
+}  // namespace
