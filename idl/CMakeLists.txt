@@ -6,6 +6,7 @@ find_package(CycloneDDS 0.10 REQUIRED)
 idlc_generate(TARGET sblimp_idl_types FILES sblimp.idl DEFAULT_EXTENSIBILITY appendable)
 
 add_library(sblimp_idl STATIC
+  src/domain_claim.cpp
   src/entity.cpp
   src/qos.cpp
   src/waitset.cpp
