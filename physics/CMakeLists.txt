@@ -30,7 +30,8 @@ target_link_libraries(sblimp_physics
 if(SBLIMP_WITH_DDS)
   find_package(spdlog REQUIRED)
   find_package(CLI11 REQUIRED)
-  add_library(sblimp_sim STATIC sim/sim_node.cpp sim/sim_topics.cpp sim/virtual_firmware.cpp)
+  add_library(sblimp_sim STATIC sim/sim_node.cpp sim/sim_topics.cpp sim/virtual_firmware.cpp
+    sim/world_guard.cpp)
   add_library(sblimp::sim ALIAS sblimp_sim)
   target_include_directories(sblimp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
   target_link_libraries(sblimp_sim PUBLIC sblimp::physics sblimp::idl PRIVATE sblimp::common sblimp::virtual_cf sblimp::link spdlog::spdlog sblimp_warnings)

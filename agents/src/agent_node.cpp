@@ -14,6 +14,7 @@
 #include "sblimp/agents/mission_topic.h"
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/physics/world_config.h"
+#include "world_lock.h"
 
 namespace sblimp::agents {
 namespace {
@@ -50,6 +51,7 @@ struct AgentNode::Impl {
   Impl(const dds::Participant& participant, const AgentOptions& opts)
       : options((opts.Validate(), opts)),
         id(opts.vehicle_id),
+        domain(static_cast<int>(participant.domain())),
         fc(opts.flight),
         tick_topic(participant),
         sensor_tick_topic(participant),
@@ -79,7 +81,8 @@ struct AgentNode::Impl {
     // topics, fed as they arrive, and the Tick that steps.
     if (opts.mode == dds::RunMode::kLockstep) {
       sensor_ticks.emplace(sub, sensor_tick_topic, dds::TopicQos<sblimp_SensorTick>(opts.mode), 8,
-                           [this](const sblimp_SensorTick& t, const dds_sample_info_t&) {
+                           [this](const sblimp_SensorTick& t, const dds_sample_info_t& info) {
+                             if (!world_lock.Accept(info.publication_handle)) return;
                              std::lock_guard<std::mutex> lock(mutex);
                              OnSensorTick(t);
                            });
@@ -95,7 +98,8 @@ struct AgentNode::Impl {
                       OnMocapSample(s);
                     });
       ticks.emplace(sub, tick_topic, dds::TopicQos<sblimp_Tick>(opts.mode), 8,
-                    [this](const sblimp_Tick& t, const dds_sample_info_t&) {
+                    [this](const sblimp_Tick& t, const dds_sample_info_t& info) {
+                      if (!world_lock.Accept(info.publication_handle)) return;
                       std::lock_guard<std::mutex> lock(mutex);
                       OnTickSample(t);
                     });
@@ -312,6 +316,8 @@ struct AgentNode::Impl {
 
   AgentOptions options;
   std::uint16_t id;
+  int domain;
+  WorldLock world_lock;  // the ticks' writer: one world per domain
   core::FlightComputer fc;
   dds::Topic<sblimp_Tick> tick_topic;
   dds::Topic<sblimp_SensorTick> sensor_tick_topic;
@@ -382,6 +388,7 @@ AgentRunSummary AgentNode::Run(const std::atomic<bool>& stop) {
   }
   while (!stop.load()) {
     m.waitset.wait(kPollSlice);
+    m.world_lock.Check(m.id, m.domain);
     std::lock_guard<std::mutex> lock(m.mutex);
     m.DrainOrders();
     if (m.options.idle_exit_s > 0 && m.summary.ticks > 0 &&

@@ -4,7 +4,8 @@
 //                [--mode lockstep|realtime] [--domain D]
 //
 // Exit codes: 0 stopped (SIGINT/SIGTERM, or --idle-exit), 1 runtime
-// failure, 2 bad arguments, a bad swarm file or an unknown vehicle.
+// failure, 2 bad arguments, a bad swarm file, an unknown vehicle, or ticks
+// from two worlds (one world per domain).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,7 @@
 
 #include "sblimp/agents/agent_node.h"
 #include "sblimp/config/strict_yaml.h"
+#include "sblimp/dds/domain_claim.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
     spdlog::info("sblimp-agent {}: {} mode, domain {}", vehicle, mode_name, domain);
     const agents::AgentRunSummary summary = node.Run(g_stop);
     std::cout << summary.Text(static_cast<std::uint16_t>(vehicle)) << std::flush;
+  } catch (const dds::DomainConflict& e) {
+    std::cerr << "sblimp-agent " << vehicle << ": " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "sblimp-agent " << vehicle << ": " << e.what() << "\n";
     return 1;

@@ -4,7 +4,8 @@
 //              [--seed N] [--mode lockstep|realtime|freerun] [--duration S]
 //
 // Exit codes: 0 done (duration reached, or SIGINT/SIGTERM), 1 runtime
-// failure, 2 bad arguments or a bad world/swarm file.
+// failure, 2 bad arguments, a bad world/swarm file, or a domain that
+// already has a run (one world per domain: world_guard.h).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -20,6 +21,7 @@
 #include "sblimp/physics/world_config.h"
 #include "sim_node.h"
 #include "virtual_firmware.h"
+#include "world_guard.h"
 
 namespace {
 
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
     physics::Simulation simulation(world, physics::SimulatedBlimps(swarm),
                                    seed_given ? seed : world.seed);
     dds::Participant participant(static_cast<dds_domainid_t>(domain));
+    sim::WorldGuard guard(participant, g_stop);  // before any writer of the world's
     sim::SimNode node(participant, simulation, options);
     const auto firmware = sim::AttachVirtualCrazyflies(swarm, world, &node);
     spdlog::info("sblimp-sim: world {}, {} blimps ({} virtual Crazyflies), {} mode, domain {}, "
@@ -104,7 +107,10 @@ int main(int argc, char** argv) {
                  sim::ToString(options.mode), domain, simulation.seed());
     const std::int64_t end_ns =
         duration_s < 0 ? -1 : static_cast<std::int64_t>(std::llround(duration_s * 1e9));
+    guard.Watch(&g_stop);
     const sim::SimRunSummary summary = node.Run(end_ns, g_stop);
+    if (const std::string conflict = guard.conflict(); !conflict.empty())
+      throw dds::DomainConflict(conflict);  // stopped for an older run: no summary
     std::cout << summary.Text() << std::flush;
     if (!summary_path.empty()) {
       std::ofstream out(summary_path);
@@ -115,6 +121,9 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::invalid_argument& e) {
+    std::cerr << "sblimp-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const dds::DomainConflict& e) {
     std::cerr << "sblimp-sim: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -2,7 +2,8 @@
 // it is ready only once its RotorCommand writer is matched to a reader of
 // the participant whose SensorTick it hears (the world), so its first
 // answer is not written before the world can receive it. A recorder's
-// RotorCommand reader does not count.
+// RotorCommand reader does not count. An agent that hears ticks from two
+// worlds serves only the first and refuses to go on.
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include "../idl/dds_test_support.h"
 #include "sblimp/agents/agent_node.h"
 #include "sblimp/dds/dds.h"
+#include "sblimp/dds/domain_claim.h"
 
 namespace sblimp::agents {
 namespace {
@@ -21,7 +23,7 @@ namespace {
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kStartOffset = 0 };
+enum Offset : int { kStartOffset = 0, kTwoWorldsOffset = 1 };
 
 bool SawReady(dds::Reader<sblimp_VehicleStatus>& statuses, std::uint16_t id) {
   dds::SampleBuffer<sblimp_VehicleStatus> buffer(16);
@@ -75,6 +77,76 @@ TEST(AgentStart, AnnouncesReadyOnlyOnceTheWorldCanHearItsAnswers) {
   EXPECT_TRUE(WaitUntil([&] { return SawReady(statuses, id); })) << "never announced ready";
   stop = true;
   run.join();
+}
+
+// A world as the agent sees it: SensorTick out, RotorCommand in.
+struct FakeWorld {
+  FakeWorld(dds_domainid_t domain, std::uint16_t id, dds::RunMode mode)
+      : participant(domain),
+        tick_topic(participant),
+        command_topic(participant),
+        pub(participant, dds::VehiclePartition(id)),
+        sub(participant, dds::kAllPartitions),
+        ticks(pub, tick_topic, dds::TopicQos<sblimp_SensorTick>(mode)),
+        commands(sub, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode)) {}
+  void Tick(std::uint16_t id, std::uint64_t k) {
+    sblimp_SensorTick t{};
+    t.vehicle_id = id;
+    t.tick_index = k;
+    t.t_ns = static_cast<std::int64_t>(k) * 10'000'000;
+    t.dt_ns = 10'000'000;
+    ticks.write(t);
+  }
+  dds::Participant participant;
+  dds::Topic<sblimp_SensorTick> tick_topic;
+  dds::Topic<sblimp_RotorCommand> command_topic;
+  dds::Publisher pub;
+  dds::Subscriber sub;
+  dds::Writer<sblimp_SensorTick> ticks;
+  dds::Reader<sblimp_RotorCommand> commands;
+};
+
+TEST(AgentStart, TicksFromASecondWorldAreRefused) {
+  AgentOptions options =
+      AgentOptionsFromFiles(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml", 1);
+  options.mode = dds::RunMode::kLockstep;
+  const std::uint16_t id = options.vehicle_id;
+  const dds_domainid_t domain = TestDomain(kTwoWorldsOffset);
+  FakeWorld first(domain, id, options.mode), second(domain, id, options.mode);
+  dds::Participant agent_side(domain);
+  AgentNode agent(agent_side, options);
+  ASSERT_TRUE(WaitUntil([&] {
+    return first.ticks.matched_readers() == 1 && second.ticks.matched_readers() == 1 &&
+           first.commands.matched_writers() == 1 && second.commands.matched_writers() == 1;
+  }));
+  std::atomic<bool> stop{false}, ended{false};
+  std::string refusal;
+  std::thread run([&] {
+    try {
+      (void)agent.Run(stop);
+    } catch (const dds::DomainConflict& e) {
+      refusal = e.what();
+    }
+    ended = true;
+  });
+  dds::SampleBuffer<sblimp_RotorCommand> answers(16);
+  auto answered = [&](std::uint64_t k) {
+    bool seen = false;
+    while (first.commands.take(answers) > 0)
+      for (const sblimp_RotorCommand& c : answers) seen = seen || c.tick == k;
+    return seen;
+  };
+  first.Tick(id, 0);
+  EXPECT_TRUE(WaitUntil([&] { return answered(0); })) << "the first world's tick not served";
+  second.Tick(id, 7);
+  EXPECT_TRUE(WaitUntil([&] { return ended.load(); })) << "the agent flew on with two worlds";
+  stop = true;
+  run.join();
+  EXPECT_NE(refusal.find("ticks from two worlds on DDS domain " + std::to_string(domain)),
+            std::string::npos)
+      << refusal;
+  EXPECT_NE(refusal.find("--domain N"), std::string::npos) << refusal;
+  EXPECT_FALSE(answered(7)) << "a second world's tick was served";
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ endif()
 
 if(SBLIMP_WITH_DDS)
   # sblimp-launch as processes: a SIGKILLed launcher leaves no child behind
-  # and a closed recording. DDS domains 200..
+  # and a closed recording; one run per domain. DDS domains 200..202.
   sblimp_add_gtest(NAME tools_launch_test SOURCES launch_test.cpp
     LIBS sblimp_record LABELS "scenario;dds" DDS_DOMAIN 200)
   target_compile_definitions(tools_launch_test PRIVATE

@@ -2,7 +2,11 @@
 // - The launcher killed by SIGKILL mid-run: every child stops within
 //   seconds (PR_SET_PDEATHSIG), the recorder closes its database, the
 //   world writes its summary, the agents exit on their own.
-// Every case has its own domain (SBLIMP_TEST_DOMAIN + offset, 200..),
+// - One run per domain: two launches started at once on one domain, exactly
+//   one refuses (exit 2, naming the domain and --domain) and the other
+//   flies cleanly; a world or a launch started beside a running one
+//   refuses the same way, and the running one is not disturbed.
+// Every case has its own domain (SBLIMP_TEST_DOMAIN + offset, 200..202),
 // and every wait polls with a generous deadline.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -73,6 +77,18 @@ bool WaitFor(const std::function<bool()>& done, std::chrono::milliseconds timeou
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return true;
+}
+
+// The exit code (128 + signal when killed), or -1 when still running at the deadline.
+int Wait(pid_t pid, std::chrono::seconds timeout) {
+  int status = 0;
+  const bool ended = WaitFor([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, timeout);
+  if (!ended) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 std::string Read(const fs::path& file) {
@@ -162,6 +178,64 @@ TEST(Launch, KilledLauncherLeavesNoOrphansAndClosesTheRecording) {
                   .find("sblimp-agent " + std::to_string(id) + ": "),
               std::string::npos)
         << "agent " << id << " did not stop cleanly";
+}
+
+// The run that flew: exit 0, every tick answered, nobody joined late.
+void ExpectClean(const fs::path& dir, int code) {
+  EXPECT_EQ(code, 0) << "see " << dir.string() << ".log";
+  const std::string summary = Read(dir / "sim_summary.json");
+  EXPECT_NE(summary.find("\"missed_ticks\": 0,"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"late_join\": true"), std::string::npos) << summary;
+}
+
+void ExpectRefused(const fs::path& log, int code, int domain) {
+  const std::string text = Read(log);
+  EXPECT_EQ(code, 2) << text;
+  EXPECT_NE(text.find("DDS domain " + std::to_string(domain) + " already has a run"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("--domain N"), std::string::npos) << text;
+}
+
+TEST(Launch, TwoLaunchesAtOnceOnOneDomainExactlyOneRefuses) {
+  const int domain = Domain(1);
+  const fs::path a = Work("twice_a"), b = Work("twice_b");
+  const std::string swarm = SBLIMP_SWARMS_DIR "/empty_one.yaml";
+  const pid_t pa = Start(Launch(swarm, 5, domain, a), a.string() + ".log");
+  const pid_t pb = Start(Launch(swarm, 5, domain, b), b.string() + ".log");
+  const int ca = Wait(pa, std::chrono::seconds(120)), cb = Wait(pb, std::chrono::seconds(120));
+  std::printf("two launches on domain %d: exit codes %d and %d\n", domain, ca, cb);
+  ASSERT_TRUE((ca == 0) != (cb == 0)) << "exactly one must fly: codes " << ca << ", " << cb;
+  const fs::path& flew = ca == 0 ? a : b;
+  const fs::path& refused = ca == 0 ? b : a;
+  ExpectClean(flew, 0);
+  ExpectRefused(refused.string() + ".log", ca == 0 ? cb : ca, domain);
+  EXPECT_FALSE(fs::exists(refused / "logs" / "sim.log")) << "the refused run started children";
+}
+
+TEST(Launch, AWorldOrALaunchBesideARunningOneRefuses) {
+  const int domain = Domain(2);
+  const fs::path first = Work("beside_first"), second = Work("beside_second");
+  const std::string swarm = SBLIMP_SWARMS_DIR "/empty_one.yaml";
+  const pid_t running = Start(Launch(swarm, 600, domain, first), first.string() + ".log");
+  const bool flying = WaitFor(
+      [&] { return Count(Read(first / "logs" / "sim.log"), "ready at tick") >= 1; },
+      std::chrono::seconds(90));
+  EXPECT_TRUE(flying) << "the first run never started; see " << first.string() << ".log";
+
+  const fs::path sim_log = second.string() + "-sim.log";
+  const int sim_code =
+      Wait(Start({SBLIMP_SIM_PATH, "--swarm", swarm, "--duration", "2", "--domain",
+                  std::to_string(domain)},
+                 sim_log),
+           std::chrono::seconds(60));
+  ExpectRefused(sim_log, sim_code, domain);
+  const int launch_code = Wait(Start(Launch(swarm, 2, domain, second), second.string() + ".log"),
+                               std::chrono::seconds(60));
+  ExpectRefused(second.string() + ".log", launch_code, domain);
+
+  ::kill(running, SIGINT);  // the first run ends as Ctrl-C ends it
+  ExpectClean(first, Wait(running, std::chrono::seconds(60)));
 }
 
 }  // namespace

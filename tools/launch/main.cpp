@@ -18,7 +18,8 @@
 //   RUN_DIR/summary.json, plots/     per-vehicle scores (sblimp-report)
 //   RUN_DIR/logs/*.log               each child's output
 // Exit codes: 0 done; 1 a child failed (the world, or the report); 2 bad
-// arguments or a bad swarm/world file.
+// arguments, a bad swarm/world file, or a domain that already has a run
+// (one run per domain: sblimp/dds/domain_claim.h).
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -30,11 +31,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "children.h"
 #include "live_view.h"
 #include "sblimp/config/swarm_config.h"
+#include "sblimp/dds/domain_claim.h"
 #include "sblimp/physics/world_config.h"
 
 namespace {
@@ -125,6 +128,21 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  // One run per domain: claimed before any child starts; the children share the claim.
+  std::optional<dds::Participant> claim_participant;
+  std::optional<dds::DomainClaim> claim;
+  try {
+    claim_participant.emplace(static_cast<dds_domainid_t>(domain));
+    claim.emplace(*claim_participant, dds::RunClaim::New("sblimp-launch"));
+  } catch (const dds::Error& e) {
+    std::cerr << "sblimp-launch: " << e.what() << "\n";
+    return 1;
+  }
+  if (const auto holder = claim->WaitForWinner(dds::kClaimWindow, &g_stop)) {
+    std::cerr << "sblimp-launch: " << dds::DomainTakenMessage(domain, *holder) << "\n";
+    return 2;
+  }
+  setenv(dds::kRunClaimEnv, claim->claim().Text().c_str(), 1);
   launch::Children children;
   auto on_end = [&](const launch::ChildState& c, bool restarting) {
     if (c.exit_code == 0) return;
@@ -204,6 +222,9 @@ int main(int argc, char** argv) {
       }
     }
     if (sim_code != 0) {
+      std::ifstream sim_errors(logs + "/sim.log");  // its own words first (e.g. a taken domain)
+      while (std::getline(sim_errors, line))
+        if (line.rfind("sblimp-sim: ", 0) == 0) std::cerr << line << "\n";
       std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs
                 << "/sim.log)\n";
       return sim_code == 2 ? 2 : 1;
