@@ -43,7 +43,10 @@ VICTIM=$!
 "$SIM" --swarm "$SWARM" --duration 60 --domain "$DOMAIN" --summary "$TMP/d.json" \
   --mode lockstep --tick-timeout-ms 100 --ready-timeout 20 >"$TMP/sim.log" 2>&1 &
 SIMPID=$!
-sleep 1
+# Killed once the world has it ready (it starts later than the responders:
+# a world started alone looks for another run on its domain first).
+for _ in $(seq 600); do grep -q "vehicle 6 ready" "$TMP/sim.log" && break; sleep 0.1; done
+sleep 0.5
 kill -KILL $VICTIM
 wait $SIMPID || { cat "$TMP/sim.log"; fail "sim failed after an agent died"; }
 wait
