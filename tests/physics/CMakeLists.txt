@@ -18,6 +18,9 @@ if(SBLIMP_WITH_DDS)
     LIBS sblimp::sim sblimp::config LABELS "unit;dds" DDS_DOMAIN 105)
   target_compile_definitions(physics_sim_node_test PRIVATE
     SBLIMP_SWARMS_DIR="${PROJECT_SOURCE_DIR}/deploy/swarms")
+  # One world per domain, the world's side, in process (domains 107-108).
+  sblimp_add_gtest(NAME physics_world_guard_test SOURCES sim/world_guard_test.cpp
+    LIBS sblimp::sim LABELS "unit;dds" DDS_DOMAIN 107)
 
   add_test(NAME physics_sim_lockstep
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/lockstep_test.sh ${PROJECT_BINARY_DIR}
