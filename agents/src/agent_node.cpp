@@ -86,6 +86,7 @@ struct AgentNode::Impl {
                              std::lock_guard<std::mutex> lock(mutex);
                              OnSensorTick(t);
                            });
+      world_lock.Watch(sensor_ticks->handle());
     } else {
       imu.emplace(sub, imu_topic, dds::TopicQos<sblimp_Imu>(opts.mode), 32,
                   [this](const sblimp_Imu& s, const dds_sample_info_t&) {
@@ -103,6 +104,7 @@ struct AgentNode::Impl {
                       std::lock_guard<std::mutex> lock(mutex);
                       OnTickSample(t);
                     });
+      world_lock.Watch(ticks->handle());
     }
     waitset.attach(missions, 1);
     waitset.attach(estops, 2);
@@ -389,6 +391,7 @@ AgentRunSummary AgentNode::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     m.waitset.wait(kPollSlice);
     m.world_lock.Check(m.id, m.domain);
+    if (m.world_lock.TakeChange()) spdlog::warn("vehicle {}: ticks from a new world", m.id);
     std::lock_guard<std::mutex> lock(m.mutex);
     m.DrainOrders();
     if (m.options.idle_exit_s > 0 && m.summary.ticks > 0 &&

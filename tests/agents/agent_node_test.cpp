@@ -3,12 +3,14 @@
 // the participant whose SensorTick it hears (the world), so its first
 // answer is not written before the world can receive it. A recorder's
 // RotorCommand reader does not count. An agent that hears ticks from two
-// worlds serves only the first and refuses to go on.
+// worlds at once serves only the first and refuses to go on; a world that
+// is gone hands over to the next.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -23,7 +25,7 @@ namespace {
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kStartOffset = 0, kTwoWorldsOffset = 1 };
+enum Offset : int { kStartOffset = 0, kTwoWorldsOffset = 1, kNewWorldOffset = 2 };
 
 bool SawReady(dds::Reader<sblimp_VehicleStatus>& statuses, std::uint16_t id) {
   dds::SampleBuffer<sblimp_VehicleStatus> buffer(16);
@@ -142,11 +144,52 @@ TEST(AgentStart, TicksFromASecondWorldAreRefused) {
   EXPECT_TRUE(WaitUntil([&] { return ended.load(); })) << "the agent flew on with two worlds";
   stop = true;
   run.join();
-  EXPECT_NE(refusal.find("ticks from two worlds on DDS domain " + std::to_string(domain)),
+  EXPECT_NE(refusal.find("ticks from two worlds at once on DDS domain " + std::to_string(domain)),
             std::string::npos)
       << refusal;
   EXPECT_NE(refusal.find("--domain N"), std::string::npos) << refusal;
   EXPECT_FALSE(answered(7)) << "a second world's tick was served";
+}
+
+TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
+  AgentOptions options =
+      AgentOptionsFromFiles(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml", 1);
+  options.mode = dds::RunMode::kLockstep;
+  const std::uint16_t id = options.vehicle_id;
+  const dds_domainid_t domain = TestDomain(kNewWorldOffset);
+  std::optional<FakeWorld> first(std::in_place, domain, id, options.mode);
+  dds::Participant agent_side(domain);
+  AgentNode agent(agent_side, options);
+  ASSERT_TRUE(WaitUntil([&] {
+    return first->ticks.matched_readers() == 1 && first->commands.matched_writers() == 1;
+  }));
+  std::atomic<bool> stop{false}, ended{false};
+  std::thread run([&] {
+    try {
+      (void)agent.Run(stop);
+    } catch (const dds::DomainConflict&) {
+    }
+    ended = true;
+  });
+  dds::SampleBuffer<sblimp_RotorCommand> answers(16);
+  auto answered = [&](dds::Reader<sblimp_RotorCommand>& commands, std::uint64_t k) {
+    bool seen = false;
+    while (commands.take(answers) > 0)
+      for (const sblimp_RotorCommand& c : answers) seen = seen || c.tick == k;
+    return seen;
+  };
+  first->Tick(id, 0);
+  EXPECT_TRUE(WaitUntil([&] { return answered(first->commands, 0); }));
+  first.reset();  // the world ends
+  FakeWorld next(domain, id, options.mode);
+  ASSERT_TRUE(WaitUntil([&] {
+    return next.ticks.matched_readers() == 1 && next.commands.matched_writers() == 1;
+  }));
+  next.Tick(id, 1);
+  EXPECT_TRUE(WaitUntil([&] { return answered(next.commands, 1); })) << "the new world not served";
+  EXPECT_FALSE(ended.load()) << "refused a world that came after the last one ended";
+  stop = true;
+  run.join();
 }
 
 }  // namespace
