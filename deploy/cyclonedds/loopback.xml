@@ -24,5 +24,19 @@
       </Peers>
       <LeaseDuration>5s</LeaseDuration>
     </Discovery>
+    <!-- Reliable writers keep every sample until each reader has it
+         (idl/include/sblimp/dds/qos.h, WriterQos). A writer blocks once its
+         unacknowledged history passes WhcHigh; Cyclone's 30 kB start, grown
+         only on retransmit requests, would block the world within a
+         second of one stalled recorder or of an agent killed but still
+         matched for its 5 s lease (a blimp's SensorTick is about
+         80 kB/s). 8 MB holds more than a lease's worth per writer. -->
+    <Internal>
+      <Watermarks>
+        <WhcHigh>8MB</WhcHigh>
+        <WhcHighInit>8MB</WhcHighInit>
+        <WhcAdaptive>false</WhcAdaptive>
+      </Watermarks>
+    </Internal>
   </Domain>
 </CycloneDDS>

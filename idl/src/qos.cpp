@@ -74,6 +74,26 @@ Qos RecorderQos(const Qos& writer_profile) {
   return qos;
 }
 
+Qos WriterQos(const Qos& profile) {
+  Qos qos(profile);
+  dds_reliability_kind_t reliability = DDS_RELIABILITY_BEST_EFFORT;
+  dds_duration_t max_blocking = 0;
+  if (!dds_qget_reliability(profile.get(), &reliability, &max_blocking) ||
+      reliability != DDS_RELIABILITY_RELIABLE)
+    return qos;
+  dds_history_kind_t history = DDS_HISTORY_KEEP_LAST;
+  std::int32_t depth = 1;
+  if (!dds_qget_history(profile.get(), &history, &depth)) depth = 1;
+  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+  if (dds_qget_durability(profile.get(), &durability) &&
+      durability != DDS_DURABILITY_VOLATILE && history == DDS_HISTORY_KEEP_LAST)
+    // What a late joiner gets stays the profile's last `depth` per instance.
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  return qos;
+}
+
 Qos ProfileQos(QosUse use, RunMode mode) {
   switch (use) {
     case QosUse::kSensor:

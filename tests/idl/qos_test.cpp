@@ -53,14 +53,16 @@ std::pair<Policies, Policies> BuiltWith(const Participant& participant, const Qo
 
 TEST(Qos, CommandIsReliableKeepLastOneWithDeadline) {
   Participant participant(TestDomain(kCommandOffset));
-  for (const Policies& p : {BuiltWith<sblimp_RotorCommand>(participant, CommandQos()).first,
-                            BuiltWith<sblimp_RotorCommand>(participant, CommandQos()).second}) {
+  const auto [command_writer, command_reader] =
+      BuiltWith<sblimp_RotorCommand>(participant, CommandQos());
+  for (const Policies& p : {command_writer, command_reader}) {
     EXPECT_EQ(p.reliability, DDS_RELIABILITY_RELIABLE);
     EXPECT_EQ(p.durability, DDS_DURABILITY_VOLATILE);
-    EXPECT_EQ(p.history, DDS_HISTORY_KEEP_LAST);
-    EXPECT_EQ(p.depth, 1);
     EXPECT_EQ(p.deadline, DDS_MSECS(100));
   }
+  EXPECT_EQ(command_reader.history, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(command_reader.depth, 1);
+  EXPECT_EQ(command_writer.history, DDS_HISTORY_KEEP_ALL) << "a reliable writer loses nothing";
   const auto [writer, reader] = BuiltWith<sblimp_RotorCommand>(participant, CommandQos(20ms));
   EXPECT_EQ(writer.deadline, DDS_MSECS(20));
 }
@@ -77,10 +79,14 @@ TEST(Qos, SensorIsBestEffortInRealTimeAndReliableInLockstep) {
   EXPECT_EQ(ls_reader.reliability, DDS_RELIABILITY_RELIABLE);
   for (const Policies& p : {rt_writer, rt_reader, ls_writer, ls_reader}) {
     EXPECT_EQ(p.durability, DDS_DURABILITY_VOLATILE);
-    EXPECT_EQ(p.history, DDS_HISTORY_KEEP_LAST);
-    EXPECT_EQ(p.depth, kSensorDepth);
     EXPECT_EQ(p.deadline, DDS_INFINITY);
   }
+  for (const Policies& p : {rt_writer, rt_reader, ls_reader}) {
+    EXPECT_EQ(p.history, DDS_HISTORY_KEEP_LAST);
+    EXPECT_EQ(p.depth, kSensorDepth);
+  }
+  // Lockstep's reliable writer keeps every sample until each reader has it.
+  EXPECT_EQ(ls_writer.history, DDS_HISTORY_KEEP_ALL);
 }
 
 TEST(Qos, StateIsReliableVolatileKeepLastOne) {
@@ -89,10 +95,11 @@ TEST(Qos, StateIsReliableVolatileKeepLastOne) {
   for (const Policies& p : {writer, reader}) {
     EXPECT_EQ(p.reliability, DDS_RELIABILITY_RELIABLE);
     EXPECT_EQ(p.durability, DDS_DURABILITY_VOLATILE);
-    EXPECT_EQ(p.history, DDS_HISTORY_KEEP_LAST);
-    EXPECT_EQ(p.depth, 1);
     EXPECT_EQ(p.deadline, DDS_INFINITY);
   }
+  EXPECT_EQ(reader.history, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(reader.depth, 1);
+  EXPECT_EQ(writer.history, DDS_HISTORY_KEEP_ALL);
 }
 
 TEST(Qos, LatchedIsReliableTransientLocalKeepLastOne) {
@@ -101,9 +108,21 @@ TEST(Qos, LatchedIsReliableTransientLocalKeepLastOne) {
   for (const Policies& p : {writer, reader}) {
     EXPECT_EQ(p.reliability, DDS_RELIABILITY_RELIABLE);
     EXPECT_EQ(p.durability, DDS_DURABILITY_TRANSIENT_LOCAL);
-    EXPECT_EQ(p.history, DDS_HISTORY_KEEP_LAST);
-    EXPECT_EQ(p.depth, 1);
   }
+  EXPECT_EQ(reader.history, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(reader.depth, 1);
+  // The writer keeps every unacknowledged sample, and the last one per
+  // instance for late joiners (pubsub_test: LateJoiningReaderGetsTheLastSample).
+  EXPECT_EQ(writer.history, DDS_HISTORY_KEEP_ALL);
+  Topic<sblimp_Mission> topic(participant);
+  Writer<sblimp_Mission> latched(participant, topic, LatchedQos());
+  dds_duration_t cleanup = 0;
+  dds_history_kind_t kept = DDS_HISTORY_KEEP_ALL;
+  std::int32_t depth = 0, max_samples = 0, max_instances = 0, per_instance = 0;
+  ASSERT_TRUE(dds_qget_durability_service(Qos::Of(latched.handle()).get(), &cleanup, &kept, &depth,
+                                          &max_samples, &max_instances, &per_instance));
+  EXPECT_EQ(kept, DDS_HISTORY_KEEP_LAST);
+  EXPECT_EQ(depth, 1);
 }
 
 TEST(Qos, RecorderKeepsAllWithTheWritersReliabilityAndDurability) {

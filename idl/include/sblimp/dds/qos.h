@@ -11,6 +11,15 @@
 /// | state    | reliable    | volatile        | keep last 1 | -        |
 /// | latched  | reliable    | transient local | keep last 1 | -        |
 /// | recorder | as the topic's writers | as the writers | keep all | -  |
+///
+/// The history column is what readers keep. A reliable writer keeps all
+/// (WriterQos): Cyclone lets a keep-last writer overwrite a sample that a
+/// reader has not acknowledged yet, so a recorder or agent that falls
+/// behind (a busy CPU, a stalled disk, a lost packet) would lose it for
+/// good. Keep-all holds it until every reader has it; the writer blocks
+/// (at most kMaxBlockingTime) only when Cyclone's writer history passes
+/// its high watermark (`Internal/Watermarks/WhcHigh`, raised in
+/// deploy/cyclonedds/loopback.xml).
 
 #include <dds/dds.h>
 
@@ -71,6 +80,12 @@ Qos LatchedQos();
 /// reliability and durability, so it matches them (a reliable reader never
 /// matches a best-effort writer), keep all, no deadline.
 Qos RecorderQos(const Qos& writer_profile);
+
+/// What a writer of `profile` gets: a reliable profile's history becomes
+/// keep all, and a transient-local one keeps its depth for late joiners
+/// (durability_service history); best effort is unchanged. Writer<T>
+/// applies it, so readers and writers still name one profile.
+Qos WriterQos(const Qos& profile);
 
 /// The use a topic's samples have; selects the profile.
 enum class QosUse { kSensor, kCommand, kState, kLatched };

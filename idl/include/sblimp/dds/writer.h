@@ -71,7 +71,7 @@ class Writer {
 
  private:
   Writer(dds_entity_t parent, const Topic<T>& topic, const Qos& qos)
-      : entity_(CheckEntity(dds_create_writer(parent, topic.handle(), qos.get(), nullptr),
+      : entity_(CheckEntity(dds_create_writer(parent, topic.handle(), WriterQos(qos).get(), nullptr),
                             "dds_create_writer")) {}
 
   Entity entity_;
