@@ -107,6 +107,7 @@ struct VehicleLink {
   double u_min_N = 0, u_max_N = 0;
   dds_instance_handle_t status_writer = 0;  // the agent process announcing it
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
+  physics::WatchdogStage watchdog = physics::WatchdogStage::kIdle;  // last seen
   VehicleRunSummary summary;
 };
 
@@ -157,6 +158,25 @@ struct SimNode::Impl {
           "sensors: up to " + std::to_string(n) + " samples per control tick (mocap, IMU, truth) " +
           "exceed the " + std::to_string(sblimp_MAX_SAMPLES_PER_TICK) +
           " a Tick lists: lower the sensor rates or raise control_hz");
+  }
+
+  // Main thread only (the answer lock does not cover the summary's events).
+  void Event(VehicleLink* v, const std::string& what) {
+    VehicleRunSummary& r = v->summary;
+    if (r.events.size() >= kMaxVehicleEvents) {
+      ++r.events_dropped;
+      return;
+    }
+    r.events.push_back({static_cast<double>(sim.time_ns() - start_ns) * 1e-9, what});
+  }
+
+  void WatchdogEvents() {
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      const physics::WatchdogStage stage = sim.outputs(i).watchdog;
+      if (stage == vehicles[i].watchdog) continue;
+      vehicles[i].watchdog = stage;
+      Event(&vehicles[i], std::string("watchdog ") + physics::ToString(stage));
+    }
   }
 
   VehicleLink* Find(std::uint16_t id) {
@@ -300,13 +320,18 @@ struct SimNode::Impl {
           options.mode == SimMode::kLockstep) {
         v->summary.late_join = true;
         spdlog::warn("vehicle {}: a new agent at tick {} (restarted?)", v->id, sim.tick());
+        Event(v, "new agent");
       }
       v->status_writer = writer;
       if (s.ready && !v->ready) {
         if (sim.tick() > 0 && options.mode == SimMode::kLockstep) v->summary.late_join = true;
         spdlog::info("vehicle {} ready at tick {}", v->id, sim.tick());
+        Event(v, "agent ready");
       }
-      if (!s.ready && v->ready) spdlog::warn("vehicle {} not ready at tick {}", v->id, sim.tick());
+      if (!s.ready && v->ready) {
+        spdlog::warn("vehicle {} not ready at tick {}", v->id, sim.tick());
+        Event(v, "agent not ready");
+      }
       v->ready = s.ready;
     }
     for (std::size_t i = 0; i < status_buffer.invalid_size(); ++i) {
@@ -314,6 +339,7 @@ struct SimNode::Impl {
       if (v == nullptr || !v->ready) continue;
       if (status_buffer.invalid_info(i).instance_state != DDS_IST_ALIVE) {
         spdlog::warn("vehicle {}: its agent is gone (tick {})", v->id, sim.tick());
+        Event(v, "agent gone");
         v->ready = false;
       }
     }
@@ -503,6 +529,7 @@ struct SimNode::Impl {
   std::vector<std::int64_t> answer_latency_ns;
   std::int64_t missed_total = 0;
   std::int64_t unknown_vehicle = 0;
+  std::int64_t start_ns = 0;  // sim time of the run's start, for events
   // Declared after everything its callback touches: destroyed first, and
   // its destruction waits for a running callback.
   std::optional<dds::ListenerReader<sblimp_RotorCommand>> commands;
@@ -526,6 +553,7 @@ void SimNode::AttachFirmware(std::uint16_t vehicle_id, std::shared_ptr<OnboardFi
 SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
   Impl& m = *impl_;
   physics::Simulation& sim = m.sim;
+  m.start_ns = sim.time_ns();
   m.WaitForReady(stop);
   const auto wall_start = Clock::now();
   const std::int64_t sim_start_ns = sim.time_ns();
@@ -545,6 +573,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     if (const core::Status s = sim.AdvanceTick(); !s)
       throw std::runtime_error(std::string("simulation: ") + s.field() + ": " + s.reason());
     contacts += static_cast<std::int64_t>(sim.contacts().size());
+    m.WatchdogEvents();
     if (m.options.mode == SimMode::kRealtime) {
       const auto due = wall_start + std::chrono::nanoseconds(static_cast<std::int64_t>(
                                         static_cast<double>(sim.time_ns() - sim_start_ns) /
@@ -652,6 +681,11 @@ std::string SimRunSummary::Json() const {
       << ", \"late_join\": " << (v.late_join ? "true" : "false") << ", \"watchdog\": \""
       << v.watchdog << "\"";
     if (v.onboard_firmware) o << ", \"firmware_stage\": \"" << v.firmware_stage << "\"";
+    o << ", \"events\": [";
+    for (std::size_t k = 0; k < v.events.size(); ++k)
+      o << (k ? ", " : "") << "{\"t_s\": " << v.events[k].t_s
+        << ", \"what\": " << common::JsonQuoted(v.events[k].what) << "}";
+    o << "], \"events_dropped\": " << v.events_dropped;
     o << "}";
   }
   o << "\n  ]\n}\n";

@@ -76,6 +76,18 @@ struct SimNodeOptions {
 };
 
 /// What happened to one vehicle during the run.
+/// Something that changed for one vehicle during a run, in sim time: its
+/// agent ("agent ready", "agent not ready", "agent gone", "new agent") or
+/// the firmware watchdog's stage ("watchdog commanded", "watchdog
+/// level_hover", "watchdog locked"). sblimp-report's verdict reads them.
+struct VehicleEvent {
+  double t_s = 0;  ///< [s] sim time since the run's start
+  std::string what;
+};
+
+/// Events kept per vehicle; later ones are counted in events_dropped.
+inline constexpr std::size_t kMaxVehicleEvents = 256;
+
 struct VehicleRunSummary {
   std::uint16_t id = 0;
   std::int64_t contacts = 0;
@@ -88,6 +100,8 @@ struct VehicleRunSummary {
   std::string watchdog;               ///< the firmware watchdog's stage at the end
   bool onboard_firmware = false;      ///< flown by a virtual Crazyflie in the sim process
   std::string firmware_stage;         ///< its commander stage at the end ("" when none)
+  std::vector<VehicleEvent> events;   ///< in order, at most kMaxVehicleEvents
+  std::int64_t events_dropped = 0;
 };
 
 struct SimRunSummary {
