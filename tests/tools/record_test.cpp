@@ -32,7 +32,7 @@ using namespace std::chrono_literals;
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kTwoVehiclesOffset = 0, kRealtimeOffset, kManyVehiclesOffset, kCliOffset };
+enum Offset : int { kTwoVehiclesOffset = 0, kRealtimeOffset, kManyVehiclesOffset, kCliOffset, kAppendOffset };
 
 std::string TempFile(const char* name) {
   const std::string path = ::testing::TempDir() + "sblimp_record_" + name + "_" +
@@ -383,6 +383,50 @@ TEST(Recorder, RefusesToOverwriteAndReadsOnlyRecordings) {
   options.domain = TestDomain(kTwoVehiclesOffset);
   EXPECT_THROW(Recorder recorder(options), RecordError);
   EXPECT_THROW(RecordDb db(path), RecordError);
+  std::remove(path.c_str());
+}
+
+// A restarted recorder goes on with its file: the rows of before stay,
+// the time between is an outage, and the totals add up.
+TEST(Recorder, AppendKeepsTheRowsAndRecordsTheOutage) {
+  const dds_domainid_t domain = TestDomain(kAppendOffset);
+  const std::string path = TempFile("append");
+  RecorderOptions options;
+  options.out_path = path;
+  options.domain = domain;
+  dds::Participant world(domain);
+  dds::Topic<sblimp_GroundTruth> topic(world);
+  dds::Publisher pub(world, dds::VehiclePartition(1));
+  dds::Writer<sblimp_GroundTruth> writer(pub, topic, dds::TopicQos<sblimp_GroundTruth>(dds::RunMode::kLockstep));
+  auto record_two = [&](std::int64_t first_stamp) {
+    RecorderThread r(options);
+    ASSERT_TRUE(WaitUntil([&] { return writer.matched_readers() == 1; }));
+    for (std::int64_t k = 0; k < 2; ++k) {
+      sblimp_GroundTruth g = Truth(1, first_stamp + k, 0.1);
+      ASSERT_EQ(writer.write(g), DDS_RETCODE_OK);
+    }
+    ASSERT_TRUE(WaitUntil([&] { return r.recorder().rows() >= 2; }));
+  };
+  record_two(0);
+  EXPECT_THROW(Recorder again(options), RecordError) << "neither --force nor --append";
+  options.append = true;
+  record_two(100);
+  RecordDb db(path);
+  EXPECT_EQ(db.CountRows("GroundTruth", 1), 4);
+  const auto meta = db.Meta();
+  EXPECT_EQ(meta.at("restarts"), "1");
+  EXPECT_EQ(meta.at("rows"), "4");
+  EXPECT_EQ(meta.at("gaps"), "0") << "the writer's seq 3 after the restart is no gap: the outage says it";
+  EXPECT_EQ(meta.count("start_ns"), 1u);
+  sqlite3* raw = db.handle();
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT start_ns, end_ns, why FROM outages", -1, &q, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_LT(sqlite3_column_int64(q, 0), sqlite3_column_int64(q, 1));
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 2)), "recorder restarted");
+  EXPECT_EQ(sqlite3_step(q), SQLITE_DONE);
+  sqlite3_finalize(q);
+  EXPECT_EQ(db.Topics().size(), 16u) << "outages is no topic";
   std::remove(path.c_str());
 }
 

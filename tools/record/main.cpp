@@ -1,5 +1,6 @@
 // sblimp-record: every topic of a domain, all partitions, into SQLite.
-//   sblimp-record --out run.sqlite [--domain N] [--duration S] [--mode lockstep|realtime]
+//   sblimp-record --out run.sqlite [--force | --append] [--domain N] [--duration S]
+//                 [--mode lockstep|realtime]
 // Stops on SIGINT/SIGTERM or after --duration, committing what it holds.
 
 #include <CLI/CLI.hpp>
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   int commit_ms = 100;
   app.add_option("--out", options.out_path, "SQLite file to create")->required();
   app.add_flag("--force", options.overwrite, "replace an existing file");
+  app.add_flag("--append", options.append,
+               "go on with an existing file (a restart): the time between is kept as an outage");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--duration", duration_s, "stop after S seconds (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);

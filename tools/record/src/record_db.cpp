@@ -71,7 +71,7 @@ std::vector<std::string> RecordDb::Topics() const {
   std::vector<std::string> out;
   Statement s = Prepare(db_,
                         "SELECT name FROM sqlite_master WHERE type='table' AND name NOT IN "
-                        "('meta','gaps') ORDER BY name");
+                        "('meta','gaps','outages') ORDER BY name");
   ForEachStep(db_, s.get(), [&](sqlite3_stmt* st) {
     out.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
     return true;

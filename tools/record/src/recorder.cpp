@@ -180,7 +180,7 @@ class TypedSink final : public TopicSink {
     T zero{};
     SchemaVisitor schema;
     VisitBody(zero, schema);
-    std::string create = "CREATE TABLE \"" + table_ +
+    std::string create = "CREATE TABLE IF NOT EXISTS \"" + table_ +
                          "\" (recv_ns INTEGER NOT NULL, source_ns INTEGER, writer TEXT NOT NULL, "
                          "seq INTEGER, stamp_ns INTEGER, vehicle_id INTEGER";
     std::string insert = "INSERT INTO \"" + table_ + "\" VALUES (?,?,?,?,?,?";
@@ -306,6 +306,9 @@ struct Recorder::Impl {
   std::atomic<std::uint64_t> rows{0};
   bool closed = false;
   RecorderStats final_stats;  // kept when Close() drops the sinks
+  // Appending after a restart: what the file held already.
+  std::int64_t prior_rows = 0;
+  std::int64_t prior_gaps = 0;
 
   void Meta(const std::string& key, const std::string& value) {
     sqlite3_stmt* s = put_meta.get();
@@ -340,9 +343,11 @@ Recorder::Recorder(RecorderOptions options) : impl_(std::make_unique<Impl>()) {
   const fs::path path(m.options.out_path);
   if (path.empty()) throw RecordError("sblimp-record: no output file");
   std::error_code ec;
-  if (fs::exists(path, ec)) {
+  const bool resume = m.options.append && fs::exists(path, ec);
+  if (fs::exists(path, ec) && !resume) {
     if (!m.options.overwrite)
-      throw RecordError("sblimp-record: " + m.options.out_path + " exists (use --force)");
+      throw RecordError("sblimp-record: " + m.options.out_path +
+                        " exists (use --force to replace it, --append to go on with it)");
     for (const char* suffix : {"", "-wal", "-shm", "-journal"})
       fs::remove(m.options.out_path + suffix, ec);
   }
@@ -352,10 +357,13 @@ Recorder::Recorder(RecorderOptions options) : impl_(std::make_unique<Impl>()) {
   // WAL + synchronous NORMAL: a commit is an append, no fsync per batch.
   Exec(db, "PRAGMA journal_mode=WAL");
   Exec(db, "PRAGMA synchronous=NORMAL");
-  Exec(db, "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT)");
+  Exec(db, "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
   Exec(db,
-       "CREATE TABLE gaps (topic TEXT NOT NULL, vehicle_id INTEGER, writer TEXT NOT NULL, "
-       "expected_seq INTEGER NOT NULL, got_seq INTEGER NOT NULL, recv_ns INTEGER)");
+       "CREATE TABLE IF NOT EXISTS gaps (topic TEXT NOT NULL, vehicle_id INTEGER, writer TEXT "
+       "NOT NULL, expected_seq INTEGER NOT NULL, got_seq INTEGER NOT NULL, recv_ns INTEGER)");
+  Exec(db,
+       "CREATE TABLE IF NOT EXISTS outages (start_ns INTEGER, end_ns INTEGER NOT NULL, "
+       "why TEXT NOT NULL)");
   m.ctx.insert_gap = Prepare(db, "INSERT INTO gaps VALUES (?,?,?,?,?,?)");
   m.put_meta = Prepare(db, "INSERT OR REPLACE INTO meta VALUES (?,?)");
 
@@ -373,12 +381,38 @@ Recorder::Recorder(RecorderOptions options) : impl_(std::make_unique<Impl>()) {
   m.tags.resize(m.sinks.size());
 
   const std::int64_t start = WallNowNs();
-  m.Meta("start_ns", std::to_string(start));
-  m.Meta("start_utc", UtcText(start));
-  m.Meta("domain", std::to_string(m.options.domain));
-  m.Meta("mode", m.options.mode == dds::RunMode::kLockstep ? "lockstep" : "realtime");
-  m.Meta("argv", m.options.argv);
-  m.Meta("schema_version", "1");
+  if (resume) {
+    // A restarted recorder: what was sent while none ran is lost to this
+    // file; the outage says from when (the last row recorded) to when.
+    m.prior_rows = detail::MetaInt(db, "rows_before_restart");
+    std::int64_t last_ns = 0;
+    for (const auto& sink : m.sinks) {
+      m.prior_rows += detail::CountRows(db, sink->table());
+      last_ns = std::max(last_ns, detail::MaxRecvNs(db, sink->table()));
+    }
+    m.prior_gaps = detail::CountRows(db, "gaps");
+    sqlite3_stmt* o = nullptr;
+    Statement outage = Prepare(db, "INSERT INTO outages VALUES (?,?,?)");
+    o = outage.get();
+    if (last_ns > 0) sqlite3_bind_int64(o, 1, last_ns);
+    else sqlite3_bind_null(o, 1);
+    sqlite3_bind_int64(o, 2, start);
+    sqlite3_bind_text(o, 3, "recorder restarted", -1, SQLITE_STATIC);
+    detail::StepDone(db, o, "insert outage");
+    const std::int64_t restarts = detail::MetaInt(db, "restarts") + 1;
+    m.Meta("restarts", std::to_string(restarts));
+    m.Meta("restart_" + std::to_string(restarts) + "_ns", std::to_string(start));
+    m.Meta("rows_before_restart", std::to_string(m.prior_rows));
+    std::fprintf(stderr, "sblimp-record: %s: going on after a restart (outage %lld)\n",
+                 m.options.out_path.c_str(), static_cast<long long>(restarts));
+  } else {
+    m.Meta("start_ns", std::to_string(start));
+    m.Meta("start_utc", UtcText(start));
+    m.Meta("domain", std::to_string(m.options.domain));
+    m.Meta("mode", m.options.mode == dds::RunMode::kLockstep ? "lockstep" : "realtime");
+    m.Meta("argv", m.options.argv);
+    m.Meta("schema_version", "2");
+  }
   m.Commit();
 }
 
@@ -443,11 +477,11 @@ void Recorder::Close() {
   m.participant.reset();
   sqlite3* db = m.db.get();
   m.Meta("end_ns", std::to_string(WallNowNs()));
-  m.Meta("rows", std::to_string(s.rows));
-  m.Meta("gaps", std::to_string(s.gaps));
+  m.Meta("rows", std::to_string(s.rows + static_cast<std::uint64_t>(m.prior_rows)));
+  m.Meta("gaps", std::to_string(s.gaps + static_cast<std::uint64_t>(m.prior_gaps)));
   for (const auto& [table, count] : s.rows_per_topic) {
-    if (count == 0) continue;
-    Exec(db, "CREATE INDEX \"" + table + "_by_vehicle\" ON \"" + table +
+    if (count == 0 && m.prior_rows == 0) continue;
+    Exec(db, "CREATE INDEX IF NOT EXISTS \"" + table + "_by_vehicle\" ON \"" + table +
                  "\" (vehicle_id, stamp_ns, seq)");
   }
   Exec(db, "COMMIT");

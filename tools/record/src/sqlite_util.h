@@ -3,6 +3,8 @@
 
 #include <sqlite3.h>
 
+#include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <utility>
 
@@ -82,6 +84,31 @@ inline void StepDone(sqlite3* db, sqlite3_stmt* stmt, const char* what) {
     sqlite3_reset(stmt);
     Fail(db, what);
   }
+}
+
+// One integer from `sql` (first column of the first row); 0 when none.
+inline std::int64_t QueryInt(sqlite3* db, const std::string& sql) {
+  Statement q = Prepare(db, sql);
+  if (sqlite3_step(q.get()) != SQLITE_ROW || sqlite3_column_type(q.get(), 0) == SQLITE_NULL)
+    return 0;
+  return sqlite3_column_int64(q.get(), 0);
+}
+
+inline std::int64_t CountRows(sqlite3* db, const std::string& table) {
+  return QueryInt(db, "SELECT COUNT(*) FROM \"" + table + "\"");
+}
+
+inline std::int64_t MaxRecvNs(sqlite3* db, const std::string& table) {
+  return QueryInt(db, "SELECT MAX(recv_ns) FROM \"" + table + "\"");
+}
+
+// A meta value read as an integer (0 when absent).
+inline std::int64_t MetaInt(sqlite3* db, const std::string& key) {
+  Statement q = Prepare(db, "SELECT value FROM meta WHERE key = ?");
+  sqlite3_bind_text(q.get(), 1, key.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(q.get()) != SQLITE_ROW) return 0;
+  const unsigned char* text = sqlite3_column_text(q.get(), 0);
+  return text != nullptr ? std::strtoll(reinterpret_cast<const char*>(text), nullptr, 10) : 0;
 }
 
 }  // namespace sblimp::record::detail

@@ -27,6 +27,10 @@
 ///       One writer per (topic, vehicle) is the project's rule (per-vehicle
 ///       partitions), so its seq counts 1, 2, 3... A writer's first sample
 ///       is never a gap (the recorder may have started late).
+///   outages(start_ns, end_ns, why)
+///       a row per restart of the recorder on this file (append): from
+///       its last recorded row (NULL if none) to the restart, wall clock.
+///       Nothing sent in between is in the file.
 /// State: the open transaction (committed every commit_period or
 /// commit_rows rows, whichever comes first), the last seq per (topic,
 /// writer, vehicle).
@@ -57,6 +61,9 @@ class RecordError : public std::runtime_error {
 struct RecorderOptions {
   std::string out_path;                         ///< the SQLite file to create
   bool overwrite = false;                       ///< replace an existing file
+  /// Go on with an existing recording (a restarted recorder): its tables
+  /// are kept, and the time no recorder ran becomes a row of `outages`.
+  bool append = false;
   dds_domainid_t domain = 0;
   /// Picks the readers' reliability: sensor topics are best effort in real
   /// time and reliable in lockstep (a reliable reader never matches a
