@@ -168,6 +168,19 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
       fence.Fail(fence.node(), fence.Key("max_W_m"), "must be above min_W_m on every axis");
     fence.Finish();
   }
+  if (top.Has("recorder")) {
+    StrictMap r = top.Map("recorder");
+    c.recorder_restart_on_failure =
+        r.Choice("restart", {"never", "on-failure"}, "on-failure") == "on-failure";
+    r.Finish();
+  }
+  if (top.Has("verdict")) {
+    StrictMap t = top.Map("verdict");
+    c.verdict.missed_ticks_max = IntegerOf(t, "missed_ticks_max", 0, 1000000000, 0);
+    c.verdict.lost_samples_max = IntegerOf(t, "lost_samples_max", 0, 1000000000, 0);
+    c.verdict.recorder_restarts_max = IntegerOf(t, "recorder_restarts_max", 0, 100, 0);
+    t.Finish();
+  }
   Layer all;
   if (top.Has("all")) {
     StrictMap m = top.Map("all");

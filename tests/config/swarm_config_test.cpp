@@ -98,6 +98,14 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
       {"bad restart", head + "all: {restart: sometimes}\nvehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n",
        "all.restart: must be never or on-failure"},
       {"missing start", head + "vehicles:\n  - {id: 1}\n", "vehicles[0].start: is required"},
+      {"negative tolerance", head + "verdict: {missed_ticks_max: -1}\nvehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n",
+       "verdict.missed_ticks_max: = -1 is outside"},
+      {"fractional tolerance", head + "verdict: {lost_samples_max: 2.5}\nvehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n",
+       "verdict.lost_samples_max: must be a whole number"},
+      {"unknown tolerance", head + "verdict: {contacts_max: 1}\nvehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n",
+       "verdict.contacts_max"},
+      {"bad recorder restart", head + "recorder: {restart: always}\nvehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n",
+       "recorder.restart: must be never or on-failure"},
       {"unknown mission", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, mission: {loop: {}}}\n",
        "vehicles[0].mission.loop: unknown mission"},
       {"bad mission value", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, mission: {circle: {center_W_m: [0, 0, 1], radius_m: -1, speed_mps: 0.1}}}\n",
@@ -128,6 +136,24 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
       EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(SwarmConfig, VerdictTolerancesAndRecorderRestart) {
+  const std::string head = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
+  const std::string one = "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n";
+  const SwarmConfig plain = ParseSwarmConfig(head + one, "s.yaml", "/d");
+  EXPECT_EQ(plain.verdict.missed_ticks_max, 0);  // nothing tolerated by default
+  EXPECT_EQ(plain.verdict.lost_samples_max, 0);
+  EXPECT_EQ(plain.verdict.recorder_restarts_max, 0);
+  EXPECT_TRUE(plain.recorder_restart_on_failure);
+  const SwarmConfig set = ParseSwarmConfig(
+      head + "recorder: {restart: never}\nverdict: {missed_ticks_max: 40, lost_samples_max: 7, "
+             "recorder_restarts_max: 1}\n" + one,
+      "s.yaml", "/d");
+  EXPECT_EQ(set.verdict.missed_ticks_max, 40);
+  EXPECT_EQ(set.verdict.lost_samples_max, 7);
+  EXPECT_EQ(set.verdict.recorder_restarts_max, 1);
+  EXPECT_FALSE(set.recorder_restart_on_failure);
 }
 
 TEST(SwarmConfig, HardwareLinkDefaultsAndOverrides) {

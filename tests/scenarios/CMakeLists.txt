@@ -1,9 +1,10 @@
 # Scenario tests: the paper's experiments flown end to end through
 # sblimp-launch (world, agent processes, recorder) and scored from the
 # recording. Label "scenario": Release only (ASan runs "unit"). DDS
-# domains 140..149.
+# domains 140..149 and 190..192.
+find_package(SQLite3 REQUIRED)
 sblimp_add_gtest(NAME scenario_test SOURCES scenario_test.cpp
-  LIBS sblimp_report sblimp_record LABELS "scenario;dds" DDS_DOMAIN 140)
+  LIBS sblimp_report sblimp_record SQLite::SQLite3 LABELS "scenario;dds" DDS_DOMAIN 140)
 target_compile_definitions(scenario_test PRIVATE
   SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
   SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>"

@@ -2,6 +2,9 @@
 world: ../../deploy/worlds/room.yaml
 geofence: {min_W_m: [-4.5, -3.5, 0.3], max_W_m: [4.5, 3.5, 2.7]}
 all: {restart: on-failure}
+# The world waits a tick timeout for the killed agent until its restart
+# answers: those misses are expected here, not a failure.
+verdict: {missed_ticks_max: 100}
 vehicles:
   - id: 1
     start: {p_W_m: [-1, 0, 1.2]}

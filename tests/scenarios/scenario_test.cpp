@@ -14,6 +14,9 @@
 #include <string>
 #include <thread>
 
+#include <sqlite3.h>
+#include <sys/wait.h>
+
 #include "sblimp.h"
 
 #include "sblimp/record/record_db.h"
@@ -32,8 +35,10 @@ int Domain(int offset) {
 
 // Flies tests/scenarios/NAME.yaml for `duration_s` and returns the run
 // folder (named `run`, default NAME); `extra` goes on the command line.
+// The launcher's exit code must be `expected_code` (0: a clean verdict).
 fs::path Fly(const std::string& name, double duration_s, int domain_offset,
-             const std::string& run = "", const std::string& extra = "") {
+             const std::string& run = "", const std::string& extra = "",
+             int expected_code = 0) {
   const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / (run.empty() ? name : run);
   fs::remove_all(dir);
   std::ostringstream cmd;
@@ -41,9 +46,74 @@ fs::path Fly(const std::string& name, double duration_s, int domain_offset,
       << " --headless --duration " << duration_s << " --domain " << Domain(domain_offset)
       << " --out " << dir << " " << extra << " > " << dir.string() << ".log 2>&1";
   fs::create_directories(dir.parent_path());
-  const int code = std::system(cmd.str().c_str());
-  EXPECT_EQ(code, 0) << "sblimp-launch failed; see " << dir.string() << ".log";
+  const int status = std::system(cmd.str().c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  EXPECT_EQ(code, expected_code) << "sblimp-launch's exit code; see " << dir.string() << ".log";
   return dir;
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Sends `signal` (e.g. "KILL", "STOP") to the process whose command line
+// matches `pattern` (write one letter as [x] so the shell's own command
+// line does not match); true when one was found.
+bool Signal(const std::string& signal, const std::string& pattern) {
+  return std::system(("pkill -" + signal + " -f '" + pattern + "'").c_str()) == 0;
+}
+
+// Waits until the recording's GroundTruth has reached `t_s` of sim time,
+// so a fault lands mid-run however busy the machine is.
+void WaitForSimTime(const fs::path& dir, double t_s) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < give_up) {
+    try {
+      if (fs::exists(dir / "recording.sqlite")) {
+        sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+        bool reached = false;
+        db.ForEachRow("GroundTruth", 1, {"stamp_ns"}, [&](const std::vector<double>& r) {
+          reached = r[0] * 1e-9 >= t_s;
+          return !reached;
+        });
+        if (reached) return;
+      }
+    } catch (const std::exception&) {
+      // not created yet, or mid-commit: try again
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ADD_FAILURE() << "the run never reached " << t_s << " s of sim time";
+}
+
+// Every (topic, writer, vehicle) stream of the recording holds each
+// Header.seq from its first to its last, once: nothing published was lost.
+// Returns the number of streams checked.
+int ExpectContiguousStreams(const fs::path& dir) {
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  int streams = 0;
+  for (const auto& [topic, rows] : db.CountRowsPerTopic()) {
+    if (rows == 0) continue;
+    sqlite3_stmt* q = nullptr;
+    const std::string sql = "SELECT writer, vehicle_id, MIN(seq), MAX(seq), COUNT(DISTINCT seq) FROM \"" +
+                            topic + "\" WHERE seq > 0 GROUP BY writer, vehicle_id";
+    if (sqlite3_prepare_v2(db.handle(), sql.c_str(), -1, &q, nullptr) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db.handle());
+      continue;
+    }
+    while (sqlite3_step(q) == SQLITE_ROW) {
+      ++streams;
+      const std::int64_t first = sqlite3_column_int64(q, 2), last = sqlite3_column_int64(q, 3);
+      const std::int64_t distinct = sqlite3_column_int64(q, 4);
+      EXPECT_EQ(distinct, last - first + 1)
+          << topic << " writer " << sqlite3_column_text(q, 0) << " vehicle "
+          << sqlite3_column_int64(q, 1) << ": " << (last - first + 1 - distinct) << " of seq "
+          << first << ".." << last << " missing";
+    }
+    sqlite3_finalize(q);
+  }
+  return streams;
 }
 
 RunScore Score(const fs::path& dir) {
@@ -243,12 +313,100 @@ TEST(Scenario, KilledAgentIsRestarted) {
   std::ifstream log(dir.string() + ".log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("agent-2 ended with code 137, restarting"), std::string::npos) << text;
+  EXPECT_NE(text.find("verdict: clean (noted: "), std::string::npos) << text;
+  EXPECT_NE(text.find("agent-2 restarted 1x"), std::string::npos) << text;
   std::ifstream in(dir / "sim_summary.json");
   const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(summary.find("\"id\": 2, \"contacts\": 0, \"commands\""), std::string::npos);
   EXPECT_NE(summary.find("\"late_join\": true"), std::string::npos) << summary;
   EXPECT_GT(std::atoi(SummaryField(dir, "missed_ticks").c_str()), 0) << summary;
   EXPECT_EQ(summary.find("\"ready_at_end\": false"), std::string::npos) << summary;
+}
+
+// The recorder stalled for a second mid-run (SIGSTOP, as a slow disk
+// stalls it): the reliable writers keep what it has not acknowledged, so
+// every sample published reaches the file, and the run is clean.
+TEST(Scenario, StalledRecorderLosesNothing) {
+  const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "stall";
+  fs::remove_all(dir);  // before the watcher starts: it must not see an older run
+  std::thread staller([&] {
+    WaitForSimTime(dir, 3.0);
+    const std::string pattern = "sblimp-recor[d] --out " + (dir / "recording.sqlite").string();
+    EXPECT_TRUE(Signal("STOP", pattern)) << "no recorder to stall";
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    EXPECT_TRUE(Signal("CONT", pattern));
+  });
+  Fly("three", 20, 50, "stall");
+  staller.join();
+  ExpectNoMisses(dir);
+  const int streams = ExpectContiguousStreams(dir);
+  EXPECT_GT(streams, 3 * 6) << "every vehicle's topics, each from its writer";
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  const std::int64_t ticks = std::atoll(SummaryField(dir, "ticks").c_str());
+  for (int id : {1, 2, 3})  // one per tick and one at the end, each published once
+    EXPECT_EQ(db.CountRows("GroundTruth", id), ticks + 1) << "vehicle " << id;
+  EXPECT_EQ(db.CountRows("gaps"), 0);
+  const std::string summary = ReadText(dir / "summary.json");
+  EXPECT_NE(summary.find("\"verdict\": {\"clean\": true"), std::string::npos) << summary;
+  std::printf("stalled recorder: %d streams contiguous, %lld ticks, %lld truth rows for vehicle 1\n",
+              streams, static_cast<long long>(ticks),
+              static_cast<long long>(db.CountRows("GroundTruth", 1)));
+}
+
+// An agent killed with restart: never: its blimp's rotors stop by the
+// world's watchdog; the launcher's verdict fails the run and names why,
+// and the report flags the vehicle instead of scoring it clean.
+TEST(Scenario, DeadAgentFailsTheRun) {
+  const int domain = Domain(51);
+  const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "dead-agent";
+  fs::remove_all(dir);  // before the watcher starts: it must not see an older run
+  std::thread killer([&] {
+    WaitForSimTime(dir, 8.0);
+    EXPECT_TRUE(Signal("KILL", "sblimp-agen[t] --vehicle 2 --swarm .*three.yaml --domain " +
+                                   std::to_string(domain) + " "))
+        << "no agent 2 to kill";
+  });
+  Fly("three", 25, 51, "dead-agent", "", 1);
+  killer.join();
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("verdict: FAILED"), std::string::npos) << log;
+  EXPECT_NE(log.find("agent-2 died during the run (code 137) and was not restarted"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("vehicle 2: the world's watchdog stopped its rotors"), std::string::npos)
+      << log;
+  const std::string summary = ReadText(dir / "summary.json");
+  EXPECT_NE(summary.find("\"verdict\": {\"clean\": false"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"id\": 2, "), std::string::npos);
+  const std::size_t v2 = summary.find("\"id\": 2, ");
+  EXPECT_NE(summary.find("\"flagged\": true", v2), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"flagged\": true", summary.find("\"id\": 3, ")), std::string::npos)
+      << "only vehicle 2 is flagged: " << summary;
+}
+
+// The recorder killed mid-run is restarted (the default); it goes on with
+// the same file, the outage is recorded, and the verdict names it (not
+// tolerated by default: samples sent meanwhile are not in the file).
+TEST(Scenario, KilledRecorderIsRestartedAndItsOutageNamed) {
+  const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "recorder-restart";
+  fs::remove_all(dir);  // before the watcher starts: it must not see an older run
+  std::thread killer([&] {
+    WaitForSimTime(dir, 5.0);
+    EXPECT_TRUE(Signal("KILL", "sblimp-recor[d] --out " + (dir / "recording.sqlite").string()));
+  });
+  Fly("three", 30, 52, "recorder-restart", "", 1);
+  killer.join();
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("record ended with code 137, restarting"), std::string::npos) << log;
+  EXPECT_NE(log.find("the recorder restarted 1x"), std::string::npos) << log;
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  EXPECT_EQ(db.CountRows("outages"), 1);
+  double last_truth_s = 0;
+  db.ForEachRow("GroundTruth", 1, {"stamp_ns"}, [&](const std::vector<double>& r) {
+    last_truth_s = r[0] * 1e-9;
+    return true;
+  });
+  EXPECT_GT(last_truth_s, 29.0) << "the restarted recorder recorded the rest of the run";
 }
 
 }  // namespace

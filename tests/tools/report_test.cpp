@@ -37,7 +37,7 @@ using namespace std::chrono_literals;
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kScoreOffset = 0, kSettleOffset, kEmptyOffset, kCliOffset };
+enum Offset : int { kScoreOffset = 0, kSettleOffset, kEmptyOffset, kCliOffset, kVerdictOffset };
 
 // The synthetic run: 10 s at 100 Hz (stamps 0, 10 ms, ... 9.99 s).
 constexpr int kTicks = 1000;
@@ -497,6 +497,92 @@ TEST(ReportCli, WritesSummaryAndPlotsOfARunFolder) {
   }
   // Left in place when SBLIMP_REPORT_KEEP is set, to look at the plots.
   if (std::getenv("SBLIMP_REPORT_KEEP") == nullptr) fs::remove_all(dir);
+}
+
+// The verdict of a recorded run with everything that should fail it: a
+// dead agent whose blimp the watchdog stopped, a latched supervisor, lost
+// samples, a recorder outage; the tolerated misses are only noted.
+TEST(Verdict, NamesEveryReasonAndFlagsTheVehicles) {
+  const std::string dir = TempDir("verdict");
+  const std::string path = dir + "/recording.sqlite";
+  ASSERT_NO_FATAL_FAILURE(MakeRecording(TestDomain(kVerdictOffset), path));
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    for (const char* sql :
+         {"INSERT INTO gaps VALUES ('GroundTruth', 1, 'w', 10, 13, 0)",
+          "INSERT INTO VehicleStatus (recv_ns, writer, stamp_ns, vehicle_id, state, reason) VALUES "
+          "(0, 'a', 5000000000, 2, 4, 'geofence')",
+          "INSERT INTO VehicleStatus (recv_ns, writer, stamp_ns, vehicle_id, state, reason) VALUES "
+          "(0, 'a', 6000000000, 2, 4, 'later')",
+          "INSERT INTO outages VALUES (1000000000, 3500000000, 'recorder restarted')"})
+      ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+    sqlite3_close(db);
+  }
+  static_assert(sblimp_SUPERVISOR_STATE_MOTORS_OFF_LATCHED == 4);
+  record::RecordDb db(path);
+  RunScore score = ScoreRecording(db, ScoreOptions{});
+  SimSummary sim;
+  sim.mode = "lockstep";
+  sim.sim_time_s = 9.99;
+  sim.missed_ticks = 2;
+  SimSummary::Vehicle v1;
+  v1.id = 1;
+  v1.events = {{0.0, "agent ready"}, {0.0, "watchdog commanded"}, {4.0, "agent gone"},
+               {4.5, "watchdog level_hover"}, {6.0, "watchdog locked"}};
+  SimSummary::Vehicle v2;
+  v2.id = 2;
+  v2.events = {{0.0, "agent ready"}};
+  sim.vehicles = {v1, v2};
+  score.sim = sim;
+  LaunchRecord launch;
+  launch.missed_ticks_max = 5;
+  launch.children = {{"record", 0, false, 0}, {"agent-1", 0, true, 137}, {"agent-2", 1, false, 0}};
+  // Through its file, as sblimp-launch hands it over.
+  { std::ofstream(dir + "/launch.json") << LaunchJson(launch); }
+  score.launch = ReadLaunchRecord(dir + "/launch.json");
+  ASSERT_EQ(score.launch->children.size(), 3u);
+  EXPECT_TRUE(score.launch->children[1].ended_early);
+  EXPECT_EQ(score.launch->children[1].exit_code, 137);
+
+  JudgeRun(db, &score);
+  const Verdict& v = score.verdict;
+  EXPECT_FALSE(v.clean);
+  const std::string line = v.Line();
+  for (const char* reason :
+       {"agent-1 died during the run (code 137) and was not restarted",
+        "vehicle 1: the world's watchdog stopped its rotors at 6.00 s (agent lost at 4.00 s)",
+        "vehicle 1: its agent was lost at 4.00 s and never came back",
+        "vehicle 2: its supervisor latched the motors off at 5.00 s (geofence)",
+        "3 samples lost from the recording (GroundTruth 3; tolerated 0)",
+        "the recorder restarted 1x: 2.50 s not recorded (tolerated 0)"})
+    EXPECT_NE(line.find(reason), std::string::npos) << reason << "\n" << line;
+  EXPECT_EQ(v.reasons.size(), 6u) << line;
+  EXPECT_NE(line.find("2 missed lockstep ticks (tolerated 5)"), std::string::npos) << line;
+  EXPECT_NE(line.find("agent-2 restarted 1x"), std::string::npos) << line;
+  ASSERT_EQ(score.vehicles.size(), 2u);
+  const VehicleTimeline& t1 = score.vehicles[0].timeline;
+  EXPECT_EQ(t1.agent_lost_s, 4.0);
+  EXPECT_TRUE(std::isnan(t1.agent_back_s));
+  EXPECT_EQ(t1.watchdog_hold_s, 4.5);
+  EXPECT_EQ(t1.watchdog_stop_s, 6.0);
+  EXPECT_EQ(t1.lost_samples, 3);
+  EXPECT_TRUE(score.vehicles[1].timeline.flagged());
+  EXPECT_EQ(score.vehicles[1].timeline.latched_reason, "geofence");
+  const std::string table = SummaryTable(score);
+  EXPECT_EQ(line.rfind("verdict: FAILED: ", 0), 0u) << line;
+  EXPECT_NE(table.find("GroundTruth"), std::string::npos) << table;
+  const std::string json = SummaryJson(score);
+  EXPECT_NE(json.find("\"verdict\": {\"clean\": false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"watchdog_stop_s\": 6,"), std::string::npos) << json;
+
+  // The same recording with a tolerance for everything it lost, no launch
+  // record and a clean world: only what the recording itself shows.
+  RunScore plain = ScoreRecording(db, ScoreOptions{});
+  JudgeRun(db, &plain);
+  EXPECT_FALSE(plain.verdict.clean);  // the gap, the latch and the outage stay
+  EXPECT_EQ(plain.verdict.reasons.size(), 3u) << plain.verdict.Line();
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 # swarm file, supervised, with a live view and a run folder at the end.
 # The children are this build's binaries (SBLIMP_BIN_DIR overrides).
 add_executable(sblimp-launch main.cpp children.cpp live_view.cpp)
-target_link_libraries(sblimp-launch PRIVATE sblimp::config sblimp::physics sblimp::idl
+target_link_libraries(sblimp-launch PRIVATE sblimp::config sblimp::physics sblimp::idl sblimp_report
   CLI11::CLI11 sblimp_warnings)
 target_compile_definitions(sblimp-launch PRIVATE
   SBLIMP_SIM_EXE="$<TARGET_FILE:sblimp-sim>"

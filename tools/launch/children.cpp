@@ -9,6 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace sblimp::launch {
 
@@ -51,6 +52,10 @@ std::size_t Children::Start(const ChildSpec& spec) {
   return children_.size() - 1;
 }
 
+void Children::SetRestartArgv(std::size_t index, std::vector<std::string> argv) {
+  children_.at(index).restart_argv = std::move(argv);
+}
+
 void Children::Reaped(std::size_t i, int status, const OnEnd& on_end, bool allow_restart) {
   ChildState& c = children_[i];
   c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -60,6 +65,7 @@ void Children::Reaped(std::size_t i, int status, const OnEnd& on_end, bool allow
   on_end(c, restart);
   if (restart) {
     ++c.restarts;
+    if (!c.restart_argv.empty()) c.spec.argv = c.restart_argv;
     c.pid = Spawn(c.spec);
   } else {
     c.pid = -1;

@@ -30,6 +30,9 @@ struct ChildState {
   int restarts = 0;
   int exit_code = 0;    ///< of the last end; 128 + signal when killed
   bool ended = false;   ///< ended and not restarted
+  /// The command line of a restart, when it differs (the recorder goes on
+  /// with its file instead of replacing it); empty: spec.argv.
+  std::vector<std::string> restart_argv;
 };
 
 class Children {
@@ -40,6 +43,8 @@ class Children {
   ~Children();  ///< Stop()s whatever still runs
   /// Starts a child; throws std::runtime_error when fork/exec setup fails.
   std::size_t Start(const ChildSpec& spec);
+  /// Restarts of child `index` run `argv` instead of its spec's.
+  void SetRestartArgv(std::size_t index, std::vector<std::string> argv);
   /// Reaps ended children without blocking; restarts per policy.
   void Poll(const OnEnd& on_end);
   /// SIGTERM to the named child (if running).

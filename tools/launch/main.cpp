@@ -17,8 +17,14 @@
 //   RUN_DIR/bridge_summary.json      the bridge's, when it ran (links, latency)
 //   RUN_DIR/summary.json, plots/     per-vehicle scores (sblimp-report)
 //   RUN_DIR/logs/*.log               each child's output
-// Exit codes: 0 done; 1 a child failed (the world, or the report); 2 bad
-// arguments or a bad swarm/world file.
+//   RUN_DIR/launch.json              what the launcher saw of its children
+// It ends with the run's verdict (sblimp-report, JudgeRun): one line that
+// says whether the run is clean, or every reason it is not.
+// Exit codes: 0 a clean run; 1 the run failed (the verdict's reasons: a
+// process died and was not restarted, a blimp latched or lost its rotors,
+// samples lost, ticks missed beyond the swarm file's `verdict` tolerance)
+// or the report could not be made; 2 bad arguments, a bad swarm/world
+// file, or a world that refused to start.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -30,12 +36,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "children.h"
 #include "live_view.h"
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/physics/world_config.h"
+#include "sblimp/report/report.h"
 
 namespace {
 
@@ -126,16 +134,29 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   launch::Children children;
+  // What the verdict needs of the children: who ended during the run.
+  report::LaunchRecord record;
+  record.missed_ticks_max = swarm.verdict.missed_ticks_max;
+  record.lost_samples_max = swarm.verdict.lost_samples_max;
+  record.recorder_restarts_max = swarm.verdict.recorder_restarts_max;
+  std::map<std::string, int> ended_early;  // name -> exit code, during the run
+  bool run_over = false;                   // the world has ended: ends are expected
   auto on_end = [&](const launch::ChildState& c, bool restarting) {
-    if (c.exit_code == 0) return;
+    if (!run_over && !restarting && c.spec.name != "sim") ended_early[c.spec.name] = c.exit_code;
+    if (c.exit_code == 0 && (run_over || c.spec.name == "sim")) return;
     std::cerr << "sblimp-launch: " << c.spec.name << " ended with code " << c.exit_code
-              << (restarting ? ", restarting" : "") << " (log: " << c.spec.log_path << ")\n";
+              << (restarting ? ", restarting" : run_over ? "" : ", during the run")
+              << " (log: " << c.spec.log_path << ")\n";
   };
+  const std::string recording = (fs::path(run_dir) / "recording.sqlite").string();
+  int sim_code = 0;
   try {
-    children.Start({"record",
-                    {Binary(SBLIMP_RECORD_EXE), "--out", (fs::path(run_dir) / "recording.sqlite").string(),
-                     "--force", "--domain", domain_text, "--mode", mode},
-                    logs + "/record.log", false, 0});
+    std::vector<std::string> record_argv = {Binary(SBLIMP_RECORD_EXE), "--out", recording,
+                                            "--force", "--domain", domain_text, "--mode", mode};
+    const std::size_t recorder = children.Start(
+        {"record", record_argv, logs + "/record.log", swarm.recorder_restart_on_failure, 3});
+    record_argv[3] = "--append";  // a restart goes on with the file
+    children.SetRestartArgv(recorder, record_argv);
     for (const config::VehicleEntry& v : swarm.vehicles) {
       const std::string id = std::to_string(v.id);
       children.Start({"agent-" + id,
@@ -185,8 +206,19 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     children.Poll(on_end);
-    const int sim_code = children.children()[sim].exit_code;
+    run_over = true;
+    sim_code = children.children()[sim].exit_code;
     children.Stop(std::chrono::milliseconds(5000), on_end);
+    for (const launch::ChildState& c : children.children()) {
+      report::LaunchRecord::Child child;
+      child.name = c.spec.name;
+      child.restarts = c.restarts;
+      const auto it = ended_early.find(c.spec.name);
+      child.ended_early = it != ended_early.end();
+      child.exit_code = child.ended_early ? it->second : c.exit_code;
+      record.children.push_back(child);
+    }
+    record.world_exit_code = sim_code;
     std::ifstream sim_log(logs + "/sim.log");
     std::string line;
     bool in_summary = false;
@@ -203,24 +235,39 @@ int main(int argc, char** argv) {
         if (in_bridge_summary) std::cout << line << "\n";
       }
     }
-    if (sim_code != 0) {
+    if (sim_code != 0)
       std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs
                 << "/sim.log)\n";
-      return sim_code == 2 ? 2 : 1;
-    }
   } catch (const std::exception& e) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
+    std::cout << "verdict: FAILED: sblimp-launch: " << e.what() << "\n";
     return 1;
   }
-  // The scores, the summary and the plots, from the recording.
+  if (sim_code == 2) {  // the world refused to start: nothing was flown
+    std::cout << "verdict: FAILED: the world refused to start (see " << logs << "/sim.log)\n";
+    return 2;
+  }
+  {
+    std::ofstream out(fs::path(run_dir) / "launch.json", std::ios::trunc);
+    out << report::LaunchJson(record);
+    if (!out) {
+      std::cerr << "sblimp-launch: cannot write " << run_dir << "/launch.json\n";
+      return 1;
+    }
+  }
+  // The scores, the summary, the plots and the verdict, from the recording.
   launch::Children report;
   report.Start({"report", {Binary(SBLIMP_REPORT_EXE), run_dir}, logs + "/report.log", false, 0});
   while (report.Running(0)) {
     report.Poll([](const launch::ChildState&, bool) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  std::ifstream report_log(logs + "/report.log");
-  std::cout << report_log.rdbuf();
   std::cout << "run folder: " << run_dir << "\n";
-  return report.children()[0].exit_code == 0 ? 0 : 1;
+  std::ifstream report_log(logs + "/report.log");
+  std::cout << report_log.rdbuf();  // ends with the verdict
+  const int report_code = report.children()[0].exit_code;
+  if (report_code != 0 && report_code != 3)
+    std::cout << "verdict: FAILED: sblimp-report ended with code " << report_code << " (see "
+              << logs << "/report.log)\n";
+  return report_code == 0 ? 0 : 1;
 }

@@ -3,11 +3,14 @@
 //
 //   sblimp-report RUN_DIR [--settle S]
 //
-// Reads RUN_DIR/recording.sqlite (and RUN_DIR/sim_summary.json when
-// present), prints the table, rewrites RUN_DIR/summary.json and
+// Reads RUN_DIR/recording.sqlite (and RUN_DIR/sim_summary.json and
+// RUN_DIR/launch.json when present), prints the table and the run's
+// verdict (report.h, JudgeRun), rewrites RUN_DIR/summary.json and
 // RUN_DIR/plots/{paths_top_down,position_error}.png (plots are skipped with
-// a note when gnuplot is missing). Exit codes: 0 done, 2 bad arguments or no
-// readable recording (nothing written), 1 a failure while writing.
+// a note when gnuplot is missing). Exit codes: 0 a clean run, 3 the run
+// failed (the verdict says why; everything was still written), 2 bad
+// arguments or no readable recording (nothing written), 1 a failure while
+// writing.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -88,6 +91,21 @@ int main(int argc, char** argv) {
     }
   }
 
+  const fs::path launch = dir / "launch.json";
+  if (fs::exists(launch)) {
+    try {
+      score.launch = report::ReadLaunchRecord(launch.string());
+    } catch (const report::ReportError& e) {
+      std::cerr << "sblimp-report: ignoring " << e.what() << "\n";
+    }
+  }
+  try {
+    report::JudgeRun(*db, &score);
+  } catch (const std::exception& e) {
+    std::cerr << "sblimp-report: " << e.what() << "\n";
+    return 2;
+  }
+
   std::cout << report::SummaryTable(score);
   try {
     const fs::path json = dir / "summary.json";
@@ -110,5 +128,6 @@ int main(int argc, char** argv) {
     std::cerr << "sblimp-report: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  std::cout << "\n" << score.verdict.Line() << "\n";  // last: what a CI log shows first
+  return score.verdict.clean ? 0 : 3;
 }

@@ -189,8 +189,26 @@ std::string VehicleJson(const VehicleScore& v, bool with_id) {
     << ", \"max_speed_mps\": " << JsonNumber(v.max_speed_mps)
     << ", \"saturation_share\": " << JsonNumber(v.saturation_share)
     << ", \"armed_commands\": " << v.armed_commands << ", \"contacts\": " << v.contacts
-    << ", \"duration_s\": " << JsonNumber(v.duration_s) << "}";
+    << ", \"duration_s\": " << JsonNumber(v.duration_s);
+  if (with_id) {
+    const VehicleTimeline& t = v.timeline;
+    o << ", \"flagged\": " << (t.flagged() ? "true" : "false")
+      << ", \"agent_lost_s\": " << JsonNumber(t.agent_lost_s)
+      << ", \"agent_back_s\": " << JsonNumber(t.agent_back_s)
+      << ", \"watchdog_hold_s\": " << JsonNumber(t.watchdog_hold_s)
+      << ", \"watchdog_stop_s\": " << JsonNumber(t.watchdog_stop_s)
+      << ", \"latched_s\": " << JsonNumber(t.latched_s)
+      << ", \"latched_reason\": " << common::JsonQuoted(t.latched_reason)
+      << ", \"lost_samples\": " << t.lost_samples;
+  }
+  o << "}";
   return o.str();
+}
+
+std::string JsonList(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + common::JsonQuoted(items[i]);
+  return out + "]";
 }
 
 }  // namespace
@@ -219,6 +237,8 @@ SimSummary ReadSimSummary(const std::string& path) {
   ReadNumber(doc, "missed_ticks", r.missed_ticks);
   ReadNumber(doc, "contacts", r.contacts);
   ReadString(doc, "truth_digest", r.truth_digest);
+  if (const Json* b = doc.Get("interrupted"); b != nullptr && b->kind == Json::Kind::kBool)
+    r.interrupted = b->boolean;
   if (const Json* vs = doc.Get("vehicles"); vs != nullptr && vs->kind == Json::Kind::kArray) {
     for (const Json& v : vs->items) {
       if (v.kind != Json::Kind::kObject) continue;
@@ -229,10 +249,76 @@ SimSummary ReadSimSummary(const std::string& path) {
       ReadNumber(v, "contacts", sv.contacts);
       ReadNumber(v, "commands", sv.commands);
       ReadNumber(v, "missed_ticks", sv.missed_ticks);
+      if (const Json* es = v.Get("events"); es != nullptr && es->kind == Json::Kind::kArray)
+        for (const Json& e : es->items) {
+          if (e.kind != Json::Kind::kObject) continue;
+          SimSummary::Event event;
+          ReadNumber(e, "t_s", event.t_s);
+          ReadString(e, "what", event.what);
+          sv.events.push_back(event);
+        }
       r.vehicles.push_back(sv);
     }
   }
   return r;
+}
+
+LaunchRecord ReadLaunchRecord(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ReportError("cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  Json doc;
+  try {
+    doc = JsonParser(s).ParseDocument();
+  } catch (const ReportError& e) {
+    throw ReportError(path + ": " + e.what());
+  }
+  if (doc.kind != Json::Kind::kObject) throw ReportError(path + ": not a JSON object");
+  LaunchRecord r;
+  std::int64_t world = 0;
+  ReadNumber(doc, "world_exit_code", world);
+  r.world_exit_code = static_cast<int>(world);
+  if (const Json* t = doc.Get("tolerance"); t != nullptr && t->kind == Json::Kind::kObject) {
+    ReadNumber(*t, "missed_ticks_max", r.missed_ticks_max);
+    ReadNumber(*t, "lost_samples_max", r.lost_samples_max);
+    ReadNumber(*t, "recorder_restarts_max", r.recorder_restarts_max);
+  }
+  if (const Json* cs = doc.Get("children"); cs != nullptr && cs->kind == Json::Kind::kArray)
+    for (const Json& c : cs->items) {
+      if (c.kind != Json::Kind::kObject) continue;
+      LaunchRecord::Child child;
+      std::int64_t n = 0;
+      ReadString(c, "name", child.name);
+      ReadNumber(c, "restarts", n);
+      child.restarts = static_cast<int>(n);
+      n = 0;
+      ReadNumber(c, "exit_code", n);
+      child.exit_code = static_cast<int>(n);
+      if (const Json* b = c.Get("ended_early"); b != nullptr && b->kind == Json::Kind::kBool)
+        child.ended_early = b->boolean;
+      r.children.push_back(child);
+    }
+  return r;
+}
+
+std::string LaunchJson(const LaunchRecord& launch) {
+  std::ostringstream o;
+  o << "{\n  \"world_exit_code\": " << launch.world_exit_code
+    << ",\n  \"tolerance\": {\"missed_ticks_max\": " << launch.missed_ticks_max
+    << ", \"lost_samples_max\": " << launch.lost_samples_max
+    << ", \"recorder_restarts_max\": " << launch.recorder_restarts_max
+    << "},\n  \"children\": [";
+  for (std::size_t i = 0; i < launch.children.size(); ++i) {
+    const LaunchRecord::Child& c = launch.children[i];
+    o << (i ? "," : "") << "\n    {\"name\": " << common::JsonQuoted(c.name)
+      << ", \"restarts\": " << c.restarts
+      << ", \"ended_early\": " << (c.ended_early ? "true" : "false")
+      << ", \"exit_code\": " << c.exit_code << "}";
+  }
+  o << (launch.children.empty() ? "" : "\n  ") << "]\n}\n";
+  return o.str();
 }
 
 std::string SummaryTable(const RunScore& score) {
@@ -291,12 +377,50 @@ std::string SummaryTable(const RunScore& score) {
     row("all", Totals(score));
   }
   if (score.vehicles.empty()) o << "  (no vehicle in the recording)\n";
+  bool any_flag = false;
+  for (const VehicleScore& v : score.vehicles) any_flag = any_flag || v.timeline.flagged();
+  if (any_flag) {
+    o << "\nvehicle  agent lost  back [s]  watchdog hold  watchdog stop  latched [s]  lost samples\n"
+         "               [s]                      [s]            [s]\n";
+    for (const VehicleScore& v : score.vehicles) {
+      const VehicleTimeline& t = v.timeline;
+      if (!t.flagged()) continue;
+      char line[256];
+      std::snprintf(line, sizeof line, "%7u  %10s  %8s  %13s  %13s  %11s  %12lld%s%s\n", v.id,
+                    Fixed(t.agent_lost_s, 2).c_str(), Fixed(t.agent_back_s, 2).c_str(),
+                    Fixed(t.watchdog_hold_s, 2).c_str(), Fixed(t.watchdog_stop_s, 2).c_str(),
+                    Fixed(t.latched_s, 2).c_str(), static_cast<long long>(t.lost_samples),
+                    t.latched_reason.empty() ? "" : "  latched: ", t.latched_reason.c_str());
+      o << line;
+    }
+  }
+  if (!score.gaps.empty()) {
+    o << "\nsamples missing from the recording (Header.seq gaps):\n";
+    for (const GapCount& g : score.gaps)
+      o << "  " << std::setw(18) << std::left << g.topic << std::right << " vehicle "
+        << (g.vehicle < 0 ? std::string("-") : std::to_string(g.vehicle)) << ": " << g.lost
+        << (g.best_effort ? " (best effort)" : "") << "\n";
+  }
+  if (score.outages > 0)
+    o << "\nrecorder restarted " << score.outages << " time" << (score.outages == 1 ? "" : "s")
+      << ": " << Fixed(score.outage_s, 2) << " s of wall time not recorded\n";
   return o.str();
 }
 
 std::string SummaryJson(const RunScore& score) {
   std::ostringstream o;
-  o << "{\n  \"settle_s\": " << JsonNumber(score.settle_s)
+  o << "{\n  \"verdict\": {\"clean\": " << (score.verdict.clean ? "true" : "false")
+    << ", \"reasons\": " << JsonList(score.verdict.reasons)
+    << ", \"notes\": " << JsonList(score.verdict.notes) << "},\n  \"gaps\": [";
+  for (std::size_t i = 0; i < score.gaps.size(); ++i) {
+    const GapCount& g = score.gaps[i];
+    o << (i ? ", " : "") << "{\"topic\": " << common::JsonQuoted(g.topic) << ", \"vehicle\": "
+      << (g.vehicle < 0 ? std::string("null") : std::to_string(g.vehicle)) << ", \"lost\": " << g.lost
+      << ", \"best_effort\": " << (g.best_effort ? "true" : "false") << "}";
+  }
+  o << "],\n  \"recorder_outages\": " << score.outages
+    << ",\n  \"recorder_outage_s\": " << JsonNumber(score.outage_s);
+  o << ",\n  \"settle_s\": " << JsonNumber(score.settle_s)
     << ",\n  \"sim_time_s\": " << JsonNumber(score.sim_time_s) << ",\n  \"vehicles\": [";
   for (std::size_t i = 0; i < score.vehicles.size(); ++i)
     o << (i ? "," : "") << "\n    " << VehicleJson(score.vehicles[i], true);

@@ -13,6 +13,11 @@
 ///     restart: never               # never | on-failure (sblimp-launch)
 ///   types:                         # optional named types, same keys as `all`
 ///     heavy: {params: {body.mass_kg: 0.065}}
+///   recorder: {restart: on-failure}  # optional: never | on-failure (default)
+///   verdict:                       # optional: what a clean run may still show
+///     missed_ticks_max: 0          # lockstep vehicle-ticks stepped on the timeout
+///     lost_samples_max: 0          # samples missing from the recording (seq gaps)
+///     recorder_restarts_max: 0     # recorder restarts (each an outage in the recording)
 ///   vehicles:                      # required, one or more
 ///     - id: 1                      # required, 0..65535, unique
 ///       type: heavy                # optional, a key of `types`
@@ -88,12 +93,24 @@ struct VehicleEntry {
   int line = 0;                      ///< where the entry starts, for later errors
 };
 
+/// What a run may show and still be called clean by sblimp-launch's
+/// verdict (tools/report/verdict.h). Defaults: nothing.
+struct VerdictTolerance {
+  std::int64_t missed_ticks_max = 0;    ///< [vehicle-ticks] [0, 1e9]
+  std::int64_t lost_samples_max = 0;    ///< [samples] [0, 1e9], over every topic
+  std::int64_t recorder_restarts_max = 0;  ///< [restarts] [0, 100]
+};
+
 struct SwarmConfig {
   std::string source;                ///< the file it came from
   std::string world_path;            ///< resolved against the swarm file's folder
   Eigen::Vector3d geofence_min_W_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d geofence_max_W_m = Eigen::Vector3d::Zero();
   std::vector<VehicleEntry> vehicles;
+  /// sblimp-launch restarts a recorder that died (the recording keeps the
+  /// outage, and the verdict names it).
+  bool recorder_restart_on_failure = true;
+  VerdictTolerance verdict;
   const VehicleEntry* Find(std::uint16_t id) const;
 };
 

@@ -37,6 +37,7 @@ class Query {
     if (rc == SQLITE_DONE) return false;
     Fail("step");
   }
+  sqlite3_stmt* stmt() const noexcept { return stmt_; }
   bool IsNull(int i) const { return sqlite3_column_type(stmt_, i) == SQLITE_NULL; }
   std::int64_t Int64(int i) const { return sqlite3_column_int64(stmt_, i); }
   double Double(int i) const {

@@ -24,6 +24,7 @@
 /// GroundTruth rows without a setpoint still count for max_speed_mps.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,19 @@ struct ScoreOptions {
   double u_min_N = 0.0;
 };
 
+/// One vehicle's life in the run, [s] from the recording's origin (sim
+/// time 0); NaN: it did not happen.
+struct VehicleTimeline {
+  double agent_lost_s = std::numeric_limits<double>::quiet_NaN();  ///< first "agent gone" / "not ready"
+  double agent_back_s = std::numeric_limits<double>::quiet_NaN();  ///< ready again after that
+  double watchdog_hold_s = std::numeric_limits<double>::quiet_NaN();  ///< first level hover
+  double watchdog_stop_s = std::numeric_limits<double>::quiet_NaN();  ///< first locked (rotors off)
+  double latched_s = std::numeric_limits<double>::quiet_NaN();  ///< supervisor motors off, latched
+  std::string latched_reason;
+  std::int64_t lost_samples = 0;  ///< Header.seq gaps on its topics in the recording
+  bool flagged() const;           ///< any of the above
+};
+
 /// One vehicle's score. NaN where there was nothing to measure (no joined
 /// sample, no armed command); JSON null, "-" in the table.
 struct VehicleScore {
@@ -64,6 +78,7 @@ struct VehicleScore {
   std::int64_t armed_commands = 0;  ///< armed RotorCommands after settle
   std::int64_t contacts = 0;        ///< ContactEvent rows of the vehicle, whole run
   double duration_s = 0.0;          ///< first to last joined sample after settle
+  VehicleTimeline timeline;         ///< filled by JudgeRun
 };
 
 /// The few fields of the world's sim_summary.json a report shows.
@@ -78,13 +93,57 @@ struct SimSummary {
   std::int64_t missed_ticks = 0;
   std::int64_t contacts = 0;
   std::string truth_digest;  ///< hex, as the sim prints it
+  bool interrupted = false;  ///< stopped by a signal before its duration
+  struct Event {
+    double t_s = 0;  ///< [s] sim time since the run's start
+    std::string what;  ///< "agent gone", "watchdog locked", ... (sim_node.h)
+  };
   struct Vehicle {
     std::uint16_t id = 0;
     std::int64_t contacts = 0;
     std::int64_t commands = 0;
     std::int64_t missed_ticks = 0;
+    std::vector<Event> events;
   };
   std::vector<Vehicle> vehicles;
+};
+
+/// What sblimp-launch saw of its processes (RUN_DIR/launch.json), and the
+/// swarm file's verdict tolerances.
+struct LaunchRecord {
+  struct Child {
+    std::string name;        ///< "record", "agent-3", "sim", "bridge"
+    int restarts = 0;
+    bool ended_early = false;  ///< ended during the run and was not restarted
+    int exit_code = 0;         ///< of its last end during the run (128 + signal)
+  };
+  std::vector<Child> children;
+  int world_exit_code = 0;
+  std::int64_t missed_ticks_max = 0;
+  std::int64_t lost_samples_max = 0;
+  std::int64_t recorder_restarts_max = 0;
+};
+
+/// Reads launch.json. Throws ReportError when unreadable or no object.
+LaunchRecord ReadLaunchRecord(const std::string& path);
+/// launch.json's text.
+std::string LaunchJson(const LaunchRecord& launch);
+
+/// Samples missing from the recording for one topic and vehicle.
+struct GapCount {
+  std::string topic;
+  std::int64_t vehicle = -1;  ///< -1: no vehicle (swarm-wide topics)
+  std::int64_t lost = 0;      ///< sum of (got_seq - expected_seq)
+  bool best_effort = false;   ///< a real-time sensor topic (loss allowed, named)
+};
+
+/// Whether a run can be trusted: clean, or the reasons it is not.
+struct Verdict {
+  bool clean = true;
+  std::vector<std::string> reasons;  ///< each makes the run fail
+  std::vector<std::string> notes;    ///< named, tolerated (swarm file, best effort)
+  /// "verdict: clean ..." or "verdict: FAILED: reason; reason"
+  std::string Line() const;
 };
 
 struct RunScore {
@@ -93,6 +152,11 @@ struct RunScore {
   /// Last minus first GroundTruth stamp of the recording [s].
   double sim_time_s = 0.0;
   std::optional<SimSummary> sim;  ///< when a sim_summary.json was merged
+  std::optional<LaunchRecord> launch;  ///< when a launch.json was merged
+  std::vector<GapCount> gaps;     ///< filled by JudgeRun
+  std::int64_t outages = 0;       ///< recorder restarts on this recording
+  double outage_s = 0.0;          ///< [s] wall time no recorder ran, summed
+  Verdict verdict;                ///< filled by JudgeRun
 };
 
 /// The whole swarm as one row: samples and contacts summed, means and
@@ -104,6 +168,19 @@ VehicleScore Totals(const RunScore& score);
 /// RotorCommand or ContactEvent row. Throws ReportError for bad options,
 /// record::RecordError for an unreadable file.
 RunScore ScoreRecording(const record::RecordDb& db, const ScoreOptions& options);
+
+/// Fills every vehicle's timeline, the gaps and outages, and the verdict,
+/// from the recording (gaps, outages, VehicleStatus) and whatever of
+/// score->sim and score->launch is present. A run is not clean when: the
+/// world or any process died during the run and was not restarted; a
+/// vehicle's supervisor latched its motors off, or the world's watchdog
+/// stopped its rotors (an e-stop or a land is no failure); samples were
+/// lost (any reliable topic; sensor topics too in lockstep) beyond
+/// lost_samples_max; lockstep missed more ticks than missed_ticks_max;
+/// the recorder restarted more than recorder_restarts_max times; the
+/// recording ends short of the world's run, or lacks a vehicle of it; the
+/// run was interrupted.
+void JudgeRun(const record::RecordDb& db, RunScore* score);
 
 /// Reads a sim_summary.json (sblimp-sim's --summary). Unknown fields are
 /// ignored, missing ones keep their defaults. Throws ReportError when the

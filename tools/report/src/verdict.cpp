@@ -1,0 +1,215 @@
+// JudgeRun: each vehicle's timeline (agent, watchdog, supervisor, lost
+// samples) and the run's verdict, from the recording, the world's summary
+// and the launcher's record.
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+
+#include "detail/sql.h"
+#include "sblimp.h"
+#include "sblimp/report/report.h"
+
+namespace sblimp::report {
+namespace {
+
+// How far the recorded ground truth may end before the world's run [s]:
+// the world's last tick and its final publish.
+constexpr double kCoverageSlack_s = 0.1;
+
+// Sensor-profile topics: best effort in real time (qos.h), so a loss there
+// is named, not a failure.
+bool IsSensorTopic(const std::string& topic) {
+  static const std::set<std::string> kSensor = {"Tick", "SensorTick", "MocapPose", "Imu",
+                                                 "GroundTruth", "ContactEvent"};
+  return kSensor.count(topic) > 0;
+}
+
+std::string Seconds(double t_s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f s", t_s);
+  return b;
+}
+
+void FillFromEvents(const SimSummary::Vehicle& sv, VehicleTimeline* t) {
+  bool ready = false;
+  for (const SimSummary::Event& e : sv.events) {
+    if (e.what == "agent ready" || e.what == "new agent") {
+      if (!std::isnan(t->agent_lost_s) && std::isnan(t->agent_back_s)) t->agent_back_s = e.t_s;
+      ready = true;
+    } else if (e.what == "agent gone" || e.what == "agent not ready") {
+      if (ready && std::isnan(t->agent_lost_s)) t->agent_lost_s = e.t_s;
+      ready = false;
+    } else if (e.what == "watchdog level_hover") {
+      if (std::isnan(t->watchdog_hold_s)) t->watchdog_hold_s = e.t_s;
+    } else if (e.what == "watchdog locked") {
+      if (std::isnan(t->watchdog_stop_s)) t->watchdog_stop_s = e.t_s;
+    }
+  }
+}
+
+void LoadGaps(const record::RecordDb& db, bool realtime, RunScore* score) {
+  if (!detail::HasTable(db, "gaps")) return;
+  detail::Query q(db,
+                  "SELECT topic, vehicle_id, SUM(got_seq - expected_seq) FROM gaps "
+                  "GROUP BY topic, vehicle_id ORDER BY topic, vehicle_id");
+  while (q.Step()) {
+    GapCount g;
+    const unsigned char* topic = sqlite3_column_text(q.stmt(), 0);
+    g.topic = topic != nullptr ? reinterpret_cast<const char*>(topic) : "?";
+    g.vehicle = q.IsNull(1) ? -1 : q.Int64(1);
+    g.lost = q.Int64(2);
+    g.best_effort = realtime && IsSensorTopic(g.topic);
+    score->gaps.push_back(g);
+  }
+}
+
+void LoadOutages(const record::RecordDb& db, RunScore* score) {
+  if (!detail::HasTable(db, "outages")) return;
+  detail::Query q(db, "SELECT start_ns, end_ns FROM outages");
+  while (q.Step()) {
+    ++score->outages;
+    if (!q.IsNull(0)) score->outage_s += static_cast<double>(q.Int64(1) - q.Int64(0)) * 1e-9;
+  }
+}
+
+// The first time the agent's supervisor latched the motors off, and why.
+void LoadLatch(const record::RecordDb& db, std::uint16_t id, std::int64_t origin_ns,
+               VehicleTimeline* t) {
+  if (!detail::HasTable(db, "VehicleStatus")) return;
+  detail::Query q(db,
+                  "SELECT stamp_ns, reason FROM VehicleStatus WHERE vehicle_id = ? AND state = ? "
+                  "ORDER BY stamp_ns LIMIT 1");
+  q.Bind(1, id);
+  q.Bind(2, static_cast<std::int64_t>(sblimp_SUPERVISOR_STATE_MOTORS_OFF_LATCHED));
+  if (!q.Step()) return;
+  t->latched_s = static_cast<double>(q.Int64(0) - origin_ns) * 1e-9;
+  const unsigned char* reason = sqlite3_column_text(q.stmt(), 1);
+  if (reason != nullptr) t->latched_reason = reinterpret_cast<const char*>(reason);
+}
+
+}  // namespace
+
+bool VehicleTimeline::flagged() const {
+  return !std::isnan(agent_lost_s) || !std::isnan(watchdog_hold_s) ||
+         !std::isnan(watchdog_stop_s) || !std::isnan(latched_s) || lost_samples > 0;
+}
+
+std::string Verdict::Line() const {
+  std::string line = clean ? "verdict: clean" : "verdict: FAILED: ";
+  for (std::size_t i = 0; i < reasons.size(); ++i) line += (i ? "; " : "") + reasons[i];
+  if (!notes.empty()) {
+    line += clean ? " (noted: " : " (also noted: ";
+    for (std::size_t i = 0; i < notes.size(); ++i) line += (i ? "; " : "") + notes[i];
+    line += ")";
+  }
+  return line;
+}
+
+void JudgeRun(const record::RecordDb& db, RunScore* score) {
+  Verdict& verdict = score->verdict;
+  verdict = Verdict{};
+  auto fail = [&](const std::string& why) { verdict.reasons.push_back(why); };
+  auto note = [&](const std::string& what) { verdict.notes.push_back(what); };
+  // A failure beyond its tolerance, a note within it.
+  auto judge = [&](bool beyond, const std::string& what) { beyond ? fail(what) : note(what); };
+
+  const SimSummary* sim = score->sim ? &*score->sim : nullptr;
+  const LaunchRecord* launch = score->launch ? &*score->launch : nullptr;
+  const bool realtime = sim != nullptr && sim->mode != "lockstep";
+  const std::int64_t origin_ns = detail::TimeOrigin(db);
+
+  // The processes.
+  if (launch != nullptr) {
+    if (launch->world_exit_code != 0)
+      fail("the world ended with code " + std::to_string(launch->world_exit_code));
+    for (const LaunchRecord::Child& c : launch->children) {
+      if (c.ended_early)
+        fail(c.name + " died during the run (code " + std::to_string(c.exit_code) +
+             ") and was not restarted");
+      else if (c.restarts > 0 && c.name != "record")
+        note(c.name + " restarted " + std::to_string(c.restarts) + "x");
+    }
+    if (sim == nullptr) fail("no sim_summary.json: the world did not finish its run");
+  }
+  if (sim != nullptr && sim->interrupted) fail("interrupted before its duration");
+
+  // Ticks.
+  if (sim != nullptr && sim->mode == "lockstep" && sim->missed_ticks > 0) {
+    const std::int64_t allowed = launch != nullptr ? launch->missed_ticks_max : 0;
+    const std::string what = std::to_string(sim->missed_ticks) + " missed lockstep tick" +
+                             (sim->missed_ticks == 1 ? "" : "s") + " (tolerated " +
+                             std::to_string(allowed) + ")";
+    judge(sim->missed_ticks > allowed, what);
+  }
+
+  // What the recording lost.
+  LoadGaps(db, realtime, score);
+  LoadOutages(db, score);
+  std::int64_t lost = 0, lost_best_effort = 0;
+  std::map<std::string, std::int64_t> lost_per_topic;
+  for (const GapCount& g : score->gaps) {
+    (g.best_effort ? lost_best_effort : lost) += g.lost;
+    if (!g.best_effort) lost_per_topic[g.topic] += g.lost;
+  }
+  if (lost > 0) {
+    std::string what = std::to_string(lost) + " sample" + (lost == 1 ? "" : "s") +
+                       " lost from the recording (";
+    bool first = true;
+    for (const auto& [topic, n] : lost_per_topic) {
+      what += (first ? "" : ", ") + topic + " " + std::to_string(n);
+      first = false;
+    }
+    const std::int64_t allowed = launch != nullptr ? launch->lost_samples_max : 0;
+    what += "; tolerated " + std::to_string(allowed) + ")";
+    judge(lost > allowed, what);
+  }
+  if (lost_best_effort > 0)
+    note(std::to_string(lost_best_effort) + " best-effort sensor samples lost (real time)");
+  if (score->outages > 0) {
+    const std::int64_t allowed = launch != nullptr ? launch->recorder_restarts_max : 0;
+    const std::string what = "the recorder restarted " + std::to_string(score->outages) +
+                             "x: " + Seconds(score->outage_s) + " not recorded (tolerated " +
+                             std::to_string(allowed) + ")";
+    judge(score->outages > allowed, what);
+  }
+  if (sim != nullptr && score->sim_time_s < sim->sim_time_s - kCoverageSlack_s)
+    fail("the recording ends at " + Seconds(score->sim_time_s) + " of the world's " +
+         Seconds(sim->sim_time_s));
+
+  // The vehicles.
+  std::map<std::uint16_t, const SimSummary::Vehicle*> in_sim;
+  if (sim != nullptr)
+    for (const SimSummary::Vehicle& v : sim->vehicles) in_sim[v.id] = &v;
+  std::set<std::uint16_t> scored;
+  for (VehicleScore& v : score->vehicles) {
+    scored.insert(v.id);
+    VehicleTimeline& t = v.timeline;
+    if (const auto it = in_sim.find(v.id); it != in_sim.end()) FillFromEvents(*it->second, &t);
+    LoadLatch(db, v.id, origin_ns, &t);
+    for (const GapCount& g : score->gaps)
+      if (g.vehicle == v.id) t.lost_samples += g.lost;
+    const std::string name = "vehicle " + std::to_string(v.id);
+    if (!std::isnan(t.watchdog_stop_s))
+      fail(name + ": the world's watchdog stopped its rotors at " + Seconds(t.watchdog_stop_s) +
+           (std::isnan(t.agent_lost_s) ? "" : " (agent lost at " + Seconds(t.agent_lost_s) + ")"));
+    else if (!std::isnan(t.watchdog_hold_s))
+      note(name + ": the world's watchdog held level hover from " + Seconds(t.watchdog_hold_s));
+    if (!std::isnan(t.latched_s))
+      fail(name + ": its supervisor latched the motors off at " + Seconds(t.latched_s) +
+           (t.latched_reason.empty() ? "" : " (" + t.latched_reason + ")"));
+    if (!std::isnan(t.agent_lost_s) && std::isnan(t.agent_back_s))
+      fail(name + ": its agent was lost at " + Seconds(t.agent_lost_s) + " and never came back");
+    if (sim != nullptr && v.samples == 0 && score->sim_time_s > score->settle_s &&
+        in_sim.count(v.id) > 0)
+      fail(name + ": never flown by its agent (no reference recorded)");
+  }
+  for (const auto& [id, sv] : in_sim)
+    if (scored.count(id) == 0) fail("vehicle " + std::to_string(id) + ": not in the recording");
+
+  verdict.clean = verdict.reasons.empty();
+}
+
+}  // namespace sblimp::report
