@@ -344,7 +344,7 @@ std::string SummaryTable(const RunScore& score) {
       {"vehicle", "", 7},          {"samples", "", 8},        {"pos err", "mean [m]", 9},
       {"pos err", "rms [m]", 9},   {"pos err", "max [m]", 9}, {"vel err", "mean [m/s]", 10},
       {"vel err", "max [m/s]", 10}, {"speed", "max [m/s]", 10}, {"saturated", "[%]", 9},
-      {"contacts", "", 8},          {"scored", "[s]", 8}};
+      {"contacts", "", 8},          {"scored", "[s]", 8},      {"flag", "", 7}};
   auto header = [&](bool top) {
     for (std::size_t i = 0; i < cols.size(); ++i)
       o << (i ? "  " : "") << std::setw(cols[i].width) << (top ? cols[i].top : cols[i].bottom);
@@ -352,7 +352,18 @@ std::string SummaryTable(const RunScore& score) {
   };
   header(true);
   header(false);
-  auto row = [&](const std::string& name, const VehicleScore& v) {
+  // One word for the worst thing that happened to the vehicle (the
+  // timeline table below has the times): a lost or stopped blimp's errors
+  // cover only the time its agent flew it.
+  auto flag = [](const VehicleTimeline& t) -> std::string {
+    if (!std::isnan(t.watchdog_stop_s)) return "STOPPED";
+    if (!std::isnan(t.latched_s)) return "LATCHED";
+    if (!std::isnan(t.agent_lost_s)) return std::isnan(t.agent_back_s) ? "LOST" : "back";
+    if (!std::isnan(t.watchdog_hold_s)) return "held";
+    if (t.lost_samples > 0) return "gaps";
+    return "ok";
+  };
+  auto row = [&](const std::string& name, const VehicleScore& v, bool is_total) {
     const std::vector<std::string> cells = {
         name,
         std::to_string(v.samples),
@@ -364,17 +375,18 @@ std::string SummaryTable(const RunScore& score) {
         Fixed(v.max_speed_mps, 3),
         Fixed(v.saturation_share * 100.0, 2),
         std::to_string(v.contacts),
-        Fixed(v.duration_s, 2)};
+        Fixed(v.duration_s, 2),
+        is_total ? "" : flag(v.timeline)};
     for (std::size_t i = 0; i < cols.size(); ++i)
       o << (i ? "  " : "") << std::setw(cols[i].width) << cells[i];
     o << "\n";
   };
-  for (const VehicleScore& v : score.vehicles) row(std::to_string(v.id), v);
+  for (const VehicleScore& v : score.vehicles) row(std::to_string(v.id), v, false);
   if (score.vehicles.size() > 1) {
     int width = 0;
     for (const Col& c : cols) width += c.width + 2;
     o << std::string(static_cast<std::size_t>(width - 2), '-') << "\n";
-    row("all", Totals(score));
+    row("all", Totals(score), true);
   }
   if (score.vehicles.empty()) o << "  (no vehicle in the recording)\n";
   bool any_flag = false;
