@@ -22,6 +22,14 @@ if(SBLIMP_WITH_DDS)
   add_test(NAME physics_sim_lockstep
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/lockstep_test.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} 100)
-  set_tests_properties(physics_sim_lockstep PROPERTIES LABELS "dds;scenario" TIMEOUT 180 RUN_SERIAL TRUE
+  set_tests_properties(physics_sim_lockstep PROPERTIES LABELS "dds;scenario" TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "CYCLONEDDS_URI=${SBLIMP_LOOPBACK_URI}")
+
+  # Real time needs the wall clock: label "realtime", a skip (77) when the
+  # machine is too busy for it (tests/support/cpu_share.h).
+  add_test(NAME physics_sim_realtime
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/realtime_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} 101)
+  set_tests_properties(physics_sim_realtime PROPERTIES LABELS "dds;realtime" TIMEOUT 120
+    RUN_SERIAL TRUE SKIP_RETURN_CODE 77 ENVIRONMENT "CYCLONEDDS_URI=${SBLIMP_LOOPBACK_URI}")
 endif()

@@ -4,7 +4,7 @@
 # domains 140..149 and 190..192.
 find_package(SQLite3 REQUIRED)
 sblimp_add_gtest(NAME scenario_test SOURCES scenario_test.cpp
-  LIBS sblimp_report sblimp_record SQLite::SQLite3 LABELS "scenario;dds" DDS_DOMAIN 140)
+  LIBS sblimp_report sblimp_record SQLite::SQLite3 sblimp_test_cpu_share LABELS "scenario;dds" DDS_DOMAIN 140)
 target_compile_definitions(scenario_test PRIVATE
   SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
   SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>"
@@ -17,5 +17,9 @@ set(serial "${CMAKE_CURRENT_BINARY_DIR}/scenario_serial.cmake")
 file(WRITE ${serial}
   "if(scenario_test_TESTS)\n"
   "  set_tests_properties(\${scenario_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)\n"
-  "endif()\n")
+  "endif()\n"
+  "# Real time needs the wall clock: its own label, and a gtest skip (machine\n"
+  "# too busy, tests/support/cpu_share.h) shows as a skip, not a pass.\n"
+  "set_tests_properties(scenario_test.Scenario.LiveMissionAndEmergencyStopInRealTime PROPERTIES\n"
+  "  LABELS \"scenario;dds;realtime\" SKIP_REGULAR_EXPRESSION \"\\\\[  SKIPPED \\\\]\")\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${serial})

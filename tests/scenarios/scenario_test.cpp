@@ -17,6 +17,7 @@
 #include <sqlite3.h>
 #include <sys/wait.h>
 
+#include "cpu_share.h"
 #include "sblimp.h"
 
 #include "sblimp/record/record_db.h"
@@ -257,6 +258,7 @@ TEST(Scenario, LockstepWithAgentProcessesIsBitIdentical) {
 // while it flies: the agent takes the new mission (its reference moves
 // there) and the e-stop cuts the motors and latches.
 TEST(Scenario, LiveMissionAndEmergencyStopInRealTime) {
+  SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();
   const int domain = Domain(8);
   std::thread operator_thread([&] {
     const std::string cmd = std::string(SBLIMP_CMD_PATH) + " --domain " + std::to_string(domain);

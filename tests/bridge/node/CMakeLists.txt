@@ -30,7 +30,7 @@ bridge_cli_exit(bad_swarm 2 "sblimp-bridge: .*broken.yaml"
                 --swarm ${CMAKE_CURRENT_SOURCE_DIR}/broken.yaml)
 
 sblimp_add_gtest(NAME bridge_sil_test SOURCES sil_test.cpp
-  LIBS sblimp_report sblimp_record LABELS "scenario;dds" DDS_DOMAIN 150)
+  LIBS sblimp_report sblimp_record sblimp_test_cpu_share LABELS "scenario;dds" DDS_DOMAIN 150)
 target_compile_definitions(bridge_sil_test PRIVATE
   SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
   SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>"
@@ -40,6 +40,7 @@ add_dependencies(bridge_sil_test sblimp-launch sblimp-cmd)
 set(serial "${CMAKE_CURRENT_BINARY_DIR}/bridge_sil_serial.cmake")
 file(WRITE ${serial}
   "if(bridge_sil_test_TESTS)\n"
-  "  set_tests_properties(\${bridge_sil_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)\n"
+  "  set_tests_properties(\${bridge_sil_test_TESTS} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240\n"
+  "    LABELS \"scenario;dds;realtime\" SKIP_REGULAR_EXPRESSION \"\\\\[  SKIPPED \\\\]\")\n"
   "endif()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${serial})

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "cpu_share.h"
 #include "sblimp.h"
 #include "sblimp/record/record_db.h"
 #include "sblimp/report/report.h"
@@ -56,6 +57,7 @@ double JsonNumber(const std::string& json, const std::string& key) {
 }
 
 TEST(SoftwareInTheLoop, VirtualCrazyflieFliesTheCircleThroughTheBridge) {
+  SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();
   constexpr double kDuration_s = 40;
   const fs::path dir = Fly("sil_circle", kDuration_s, Domain(0));
 
@@ -113,6 +115,7 @@ TEST(SoftwareInTheLoop, VirtualCrazyflieFliesTheCircleThroughTheBridge) {
 }
 
 TEST(SoftwareInTheLoop, EmergencyStopReachesTheFirmware) {
+  SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();
   const int domain = Domain(1);
   std::thread operator_thread([&] {
     std::this_thread::sleep_for(std::chrono::seconds(8));

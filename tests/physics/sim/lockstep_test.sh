@@ -2,6 +2,7 @@
 # sblimp-sim over DDS, driven as processes: lockstep with three responder
 # processes is bit-identical run after run (and differs with another seed);
 # a killed agent is counted as missed ticks, not a hang; a bad file exits 2.
+# (Real time, which needs the wall clock, is realtime_test.sh.)
 #   lockstep_test.sh BIN_DIR SOURCE_DIR DOMAIN
 set -euo pipefail
 BIN=$1 SRC=$2 DOMAIN=$3
@@ -52,13 +53,7 @@ echo "killed agent: $MISSED missed ticks"
 [ "$MISSED" -gt 0 ] || fail "a dead agent's ticks were not counted as missed"
 grep -q '"id": 6, .*"ready_at_end": false' "$TMP/d.json" || fail "dead agent still ready: $(cat "$TMP/d.json")"
 
-# Real time paces to the wall clock (no agents: it never waits); SIGINT
-# ends an open-ended free run with its summary and exit code 0.
-"$SIM" --swarm "$SWARM" --mode realtime --duration 2 --domain "$DOMAIN" --summary "$TMP/rt.json" \
-  >/dev/null 2>&1 || fail "realtime run failed"
-RTF=$(field "$TMP/rt.json" real_time_factor)
-echo "realtime: ${RTF}x"
-awk -v r="$RTF" 'BEGIN { exit !(r > 0.85 && r < 1.1) }' || fail "realtime ran at ${RTF}x"
+# SIGINT ends an open-ended free run with its summary and exit code 0.
 "$SIM" --swarm "$SWARM" --mode freerun --domain "$DOMAIN" --summary "$TMP/int.json" >"$TMP/int.log" 2>&1 &
 SIMPID=$!
 sleep 1
