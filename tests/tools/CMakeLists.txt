@@ -49,7 +49,8 @@ if(SBLIMP_WITH_DDS)
     SBLIMP_SIM_PATH="$<TARGET_FILE:sblimp-sim>"
     SBLIMP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/tests/scenarios"
     SBLIMP_SWARMS_DIR="${PROJECT_SOURCE_DIR}/deploy/swarms"
-    SBLIMP_LAUNCH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/launch_runs")
+    SBLIMP_LAUNCH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/launch_runs"
+    SBLIMP_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   add_dependencies(tools_launch_test sblimp-launch sblimp-sim)
   # Several lockstep processes per case: one at a time on a busy machine.
   set(launch_serial "${CMAKE_CURRENT_BINARY_DIR}/launch_serial.cmake")

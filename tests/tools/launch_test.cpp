@@ -49,6 +49,8 @@ fs::path Work(const std::string& name) {
 
 // Starts argv with stdout and stderr into `log`.
 pid_t Start(const std::vector<std::string>& args, const fs::path& log) {
+  // On loopback as the launcher's children, when run by hand too.
+  ::setenv("CYCLONEDDS_URI", "file://" SBLIMP_LOOPBACK_XML, 0);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -180,11 +182,26 @@ TEST(Launch, KilledLauncherLeavesNoOrphansAndClosesTheRecording) {
         << "agent " << id << " did not stop cleanly";
 }
 
-// The run that flew: exit 0, every tick answered, nobody joined late.
-void ExpectClean(const fs::path& dir, int code) {
-  EXPECT_EQ(code, 0) << "see " << dir.string() << ".log";
+// The run that flew: its verdict clean (exit 0), every tick answered,
+// nobody joined late. Stopped by Ctrl-C, its verdict says so, and the tick
+// in flight at the stop may count as missed (the world's count, not ours).
+void ExpectClean(const fs::path& dir, int code, bool interrupted = false) {
+  const std::string log = Read(dir.string() + ".log");
   const std::string summary = Read(dir / "sim_summary.json");
-  EXPECT_NE(summary.find("\"missed_ticks\": 0,"), std::string::npos) << summary;
+  if (interrupted) {
+    EXPECT_EQ(code, 1) << log;
+    const bool only_that =
+        log.find("verdict: FAILED: interrupted before its duration\n") != std::string::npos ||
+        log.find("verdict: FAILED: interrupted before its duration; 1 missed lockstep tick "
+                 "(tolerated 0)\n") != std::string::npos;
+    EXPECT_TRUE(only_that) << log;
+    EXPECT_TRUE(summary.find("\"missed_ticks\": 0,") != std::string::npos ||
+                summary.find("\"missed_ticks\": 1,") != std::string::npos)
+        << summary;
+  } else {
+    EXPECT_EQ(code, 0) << log;
+    EXPECT_NE(summary.find("\"missed_ticks\": 0,"), std::string::npos) << summary;
+  }
   EXPECT_EQ(summary.find("\"late_join\": true"), std::string::npos) << summary;
 }
 
@@ -235,7 +252,7 @@ TEST(Launch, AWorldOrALaunchBesideARunningOneRefuses) {
   ExpectRefused(second.string() + ".log", launch_code, domain);
 
   ::kill(running, SIGINT);  // the first run ends as Ctrl-C ends it
-  ExpectClean(first, Wait(running, std::chrono::seconds(60)));
+  ExpectClean(first, Wait(running, std::chrono::seconds(60)), true);
 }
 
 }  // namespace
