@@ -386,23 +386,28 @@ TEST(Scenario, DeadAgentFailsTheRun) {
       << "only vehicle 2 is flagged: " << summary;
 }
 
-// The recorder killed mid-run is restarted (the default); it goes on with
-// the same file, the outage is recorded, and the verdict names it (not
-// tolerated by default: samples sent meanwhile are not in the file).
+// The recorder killed mid-run (SIGKILL, then SIGTERM) is restarted each
+// time (the default); it goes on with the same file, each outage is
+// recorded, and the verdict names them (not tolerated by default: samples
+// sent meanwhile are not in the file).
 TEST(Scenario, KilledRecorderIsRestartedAndItsOutageNamed) {
   const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "recorder-restart";
   fs::remove_all(dir);  // before the watcher starts: it must not see an older run
   std::thread killer([&] {
     WaitForSimTime(dir, 5.0);
     EXPECT_TRUE(Signal("KILL", "sblimp-recor[d] --out " + (dir / "recording.sqlite").string()));
+    // A stray SIGTERM ends it cleanly (code 0): still restarted.
+    WaitForSimTime(dir, 15.0);
+    EXPECT_TRUE(Signal("TERM", "sblimp-recor[d] --out " + (dir / "recording.sqlite").string()));
   });
   Fly("three", 30, 52, "recorder-restart", "", 1);
   killer.join();
   const std::string log = ReadText(dir.string() + ".log");
   EXPECT_NE(log.find("record ended with code 137, restarting"), std::string::npos) << log;
-  EXPECT_NE(log.find("the recorder restarted 1x"), std::string::npos) << log;
+  EXPECT_NE(log.find("record ended with code 0, restarting"), std::string::npos) << log;
+  EXPECT_NE(log.find("the recorder restarted 2x"), std::string::npos) << log;
   sblimp::record::RecordDb db((dir / "recording.sqlite").string());
-  EXPECT_EQ(db.CountRows("outages"), 1);
+  EXPECT_EQ(db.CountRows("outages"), 2);
   double last_truth_s = 0;
   db.ForEachRow("GroundTruth", 1, {"stamp_ns"}, [&](const std::vector<double>& r) {
     last_truth_s = r[0] * 1e-9;

@@ -52,14 +52,15 @@ std::size_t Children::Start(const ChildSpec& spec) {
   return children_.size() - 1;
 }
 
-void Children::SetRestartArgv(std::size_t index, std::vector<std::string> argv) {
+void Children::SetRestart(std::size_t index, std::vector<std::string> argv, bool on_clean_exit) {
   children_.at(index).restart_argv = std::move(argv);
+  children_.at(index).restart_on_clean_exit = on_clean_exit;
 }
 
 void Children::Reaped(std::size_t i, int status, const OnEnd& on_end, bool allow_restart) {
   ChildState& c = children_[i];
   c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  const bool failed = c.exit_code != 0;
+  const bool failed = c.exit_code != 0 || c.restart_on_clean_exit;
   const bool restart =
       allow_restart && failed && c.spec.restart_on_failure && c.restarts < c.spec.max_restarts;
   on_end(c, restart);

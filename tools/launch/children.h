@@ -33,6 +33,9 @@ struct ChildState {
   /// The command line of a restart, when it differs (the recorder goes on
   /// with its file instead of replacing it); empty: spec.argv.
   std::vector<std::string> restart_argv;
+  /// Restarted (per the spec's policy) even when it ended with code 0: a
+  /// recorder that a stray SIGTERM stopped cleanly is still missing.
+  bool restart_on_clean_exit = false;
 };
 
 class Children {
@@ -43,8 +46,9 @@ class Children {
   ~Children();  ///< Stop()s whatever still runs
   /// Starts a child; throws std::runtime_error when fork/exec setup fails.
   std::size_t Start(const ChildSpec& spec);
-  /// Restarts of child `index` run `argv` instead of its spec's.
-  void SetRestartArgv(std::size_t index, std::vector<std::string> argv);
+  /// Restarts of child `index` run `argv` instead of its spec's, and
+  /// happen even after a clean exit when `on_clean_exit`.
+  void SetRestart(std::size_t index, std::vector<std::string> argv, bool on_clean_exit);
   /// Reaps ended children without blocking; restarts per policy.
   void Poll(const OnEnd& on_end);
   /// SIGTERM to the named child (if running).

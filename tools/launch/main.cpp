@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
     const std::size_t recorder = children.Start(
         {"record", record_argv, logs + "/record.log", swarm.recorder_restart_on_failure, 3});
     record_argv[3] = "--append";  // a restart goes on with the file
-    children.SetRestartArgv(recorder, record_argv);
+    children.SetRestart(recorder, record_argv, true);
     for (const config::VehicleEntry& v : swarm.vehicles) {
       const std::string id = std::to_string(v.id);
       children.Start({"agent-" + id,
