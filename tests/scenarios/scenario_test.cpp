@@ -303,8 +303,18 @@ TEST(Scenario, LiveMissionAndEmergencyStopInRealTime) {
 // missed and the run still ends cleanly, with every blimp ready again.
 TEST(Scenario, KilledAgentIsRestarted) {
   const int domain = Domain(9);
+  // Killed mid-run whatever the machine's speed: once the world has it
+  // ready (a launch first looks 0.6 s for another run on its domain).
+  const fs::path sim_log = fs::path(SBLIMP_SCENARIO_WORK) / "restart" / "logs" / "sim.log";
+  fs::remove_all(sim_log.parent_path().parent_path());
   std::thread killer([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    for (int i = 0; i < 600; ++i) {
+      std::ifstream in(sim_log);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (text.find("vehicle 2 ready at tick") != std::string::npos) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     // "[t]": the regex does not match this shell's own command line.
     const std::string pattern = "sblimp-agen[t] --vehicle 2 --swarm .*restart.yaml --domain " +
                                 std::to_string(domain) + " ";
