@@ -31,6 +31,7 @@ bench: build
 	$(BUILD)/tests/bench/sblimp-physics-bench
 	bash tests/bench/lockstep_bench.sh $(BUILD) .
 	bash tests/bench/agent_bench.sh $(BUILD) .
+	bash tests/bench/loss_bench.sh $(BUILD) .
 	$(BUILD)/tests/bridge/crtp/sblimp-crtp-bench
 	$(BUILD)/tests/bench/sblimp-bridge-bench
 
