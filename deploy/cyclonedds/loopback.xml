@@ -38,5 +38,38 @@
         <WhcAdaptive>false</WhcAdaptive>
       </Watermarks>
     </Internal>
+    <!-- ===== Loss tuning (lockstep): keep this block in every profile =====
+         In lockstep a writer sends one sample per tick and then nothing
+         until the tick ends, so a lost packet is noticed only at the
+         writer's next periodic heartbeat: Cyclone's 100 ms made three
+         blimps at 10 % loss run at 0.10x real time, 100x slower than
+         without loss. With this block, 3.4-4.3x (30 % loss: 1.3-1.6x,
+         was 0.02x); tests/bench/loss_bench.sh.
+         - HeartbeatInterval 1.5 ms, and minsched (or the periodic heartbeat
+           stays at its 20 ms floor) and min with it: a heartbeat asking
+           for an ACK follows a writer's last sample by 1.5 ms while it is
+           unacknowledged, so a reader learns of a loss then. A sample
+           written more than 1.2 ms (4/5 of it) after the previous one asks
+           for an ACK itself: in a lockstep above 8x real time (100 Hz
+           ticks) few do. 1 ms cost 30-40 % of the loss-free speed; 2 ms kept less
+           than a quarter of it at 10 % loss. max caps the back-off of a
+           writer whose reader went silent at the old 100 ms.
+         - NackDelay 0: a reader asks for a lost sample at once, not up to
+           100 ms later because it asked for another one recently.
+         - AutoReschedNackDelay 1.5 ms: a reader whose NACK or whose
+           retransmission got lost asks again after one heartbeat period,
+           not after 3 s.
+         Cost without loss: with keep-all writers the run is faster than
+         with Cyclone's timing (more frequent ACKs keep less unacknowledged
+         history); with keep-last writers those ACKs cost a fifth to two
+         fifths of the speed and a quarter more CPU. This is a second
+         Internal element (the Watermarks above are the first): Cyclone
+         merges them. -->
+    <Internal>
+      <HeartbeatInterval min="1500us" minsched="1500us" max="100ms">1500us</HeartbeatInterval>
+      <NackDelay>0ms</NackDelay>
+      <AutoReschedNackDelay>1500us</AutoReschedNackDelay>
+    </Internal>
+    <!-- ===== end of loss tuning ===== -->
   </Domain>
 </CycloneDDS>
