@@ -19,7 +19,9 @@
 #                          comparison (e.g. the untuned loopback.xml:
 #                          git show 434fc50:deploy/cyclonedds/loopback.xml > /tmp/old.xml)
 #   SBLIMP_BENCH_SIM_S     sim seconds per case (default 20); 30 % and more
-#                          fly SBLIMP_BENCH_SIM_S_HIGH (default 10)
+#                          fly SBLIMP_BENCH_SIM_S_HIGH (default 10), the
+#                          baseline's lossy cases SBLIMP_BENCH_BASELINE_SIM_S
+#                          (default 2: untuned, 30 % runs at 0.02x real time)
 #   SBLIMP_BENCH_RUNS      runs per case (default 1)
 #   SBLIMP_BENCH_DOMAIN    DDS domain id (default 212)
 #   SBLIMP_BENCH_KEEP      a folder to keep each case's run folder in (NAME-LOSS-RUN)
@@ -29,6 +31,7 @@ LOSSES=${*:-0 10 30}
 DOMAIN=${SBLIMP_BENCH_DOMAIN:-212}
 SIM_S=${SBLIMP_BENCH_SIM_S:-20}
 SIM_S_HIGH=${SBLIMP_BENCH_SIM_S_HIGH:-10}
+BASELINE_SIM_S=${SBLIMP_BENCH_BASELINE_SIM_S:-2}
 RUNS=${SBLIMP_BENCH_RUNS:-1}
 PROFILE=$(realpath "${SBLIMP_BENCH_PROFILE:-$SRC/deploy/cyclonedds/loopback.xml}")
 BASELINE=${SBLIMP_BENCH_BASELINE:-}
@@ -59,6 +62,7 @@ declare -A RTF0 DIGEST0
 case_run() {  # case_run NAME PROFILE LOSS RUN
   local name=$1 profile=$2 loss=$3 run=$4 sim_s=$SIM_S
   (( loss >= 30 )) && sim_s=$SIM_S_HIGH
+  [[ $name == baseline ]] && (( loss > 0 )) && sim_s=$BASELINE_SIM_S
   lossy "$profile" $(( loss * 10 )) "$TMP/cyclone.xml"
   rm -rf "$TMP/run"
   local t0 t1 cpu
