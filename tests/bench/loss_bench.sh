@@ -57,7 +57,7 @@ EOF
 }
 
 printf "%-9s %5s %3s %6s %7s %7s %6s %7s %7s %7s %8s %7s %s\n" profile loss run sim_s wall_s \
-  rtf "/0%" missed p50_us gaps cpu_s cpu/sim digest
+  rtf "/0%" missed p50_us gaps cpu_s cpu/sim "digest verdict"
 declare -A RTF0 DIGEST0
 case_run() {  # case_run NAME PROFILE LOSS RUN
   local name=$1 profile=$2 loss=$3 run=$4 sim_s=$SIM_S
@@ -65,12 +65,14 @@ case_run() {  # case_run NAME PROFILE LOSS RUN
   [[ $name == baseline ]] && (( loss > 0 )) && sim_s=$BASELINE_SIM_S
   lossy "$profile" $(( loss * 10 )) "$TMP/cyclone.xml"
   rm -rf "$TMP/run"
-  local t0 t1 cpu
+  local t0 t1 cpu rc
   TIMEFORMAT='%U %S'
   t0=$(date +%s.%N)
   cpu=$( { time CYCLONEDDS_URI="file://$TMP/cyclone.xml" "$BIN/tools/launch/sblimp-launch" \
     "$SRC/tests/scenarios/three.yaml" --headless --duration "$sim_s" --domain "$DOMAIN" \
-    --out "$TMP/run" >"$TMP/launch.log" 2>&1; } 2>&1 ) || { cat "$TMP/launch.log"; exit 1; }
+    --out "$TMP/run" >"$TMP/launch.log" 2>&1; } 2>&1 ) && rc=0 || rc=$?
+  # 1 is a failed verdict (missed ticks, lost samples): its figures count too.
+  (( rc <= 1 )) || { cat "$TMP/launch.log"; exit 1; }
   t1=$(date +%s.%N)
   local s="$TMP/run/sim_summary.json"
   local rtf missed p50 digest g
@@ -87,10 +89,10 @@ case_run() {  # case_run NAME PROFILE LOSS RUN
   local same="-"
   [[ -n ${DIGEST0[$key]:-} ]] && { [[ $digest == "${DIGEST0[$key]}" ]] && same=same || same=DIFFERS; }
   awk -v n="$name" -v l="$loss" -v r="$run" -v s="$sim_s" -v w="$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" \
-    -v f="$rtf" -v f0="${RTF0[$name]:-0}" -v m="$missed" -v p="$p50" -v g="$g" -v c="$cpu" -v d="$same" \
+    -v f="$rtf" -v f0="${RTF0[$name]:-0}" -v m="$missed" -v p="$p50" -v g="$g" -v c="$cpu" -v d="$same" -v v="$( ((rc == 0)) && echo clean || echo FAILED)" \
     'BEGIN { split(c, u, " "); cs = u[1] + u[2];
-             printf "%-9s %4d%% %3d %6.1f %7.2f %6.2fx %6s %7d %7.0f %7s %8.2f %7.3f %s\n", n, l, r, s, w, f,
-                    (f0 > 0 ? sprintf("%.3f", f / f0) : "-"), m, p, g, cs, cs / s, d }'
+             printf "%-9s %4d%% %3d %6.1f %7.2f %6.2fx %6s %7d %7.0f %7s %8.2f %7.3f %-7s %s\n", n, l, r, s, w, f,
+                    (f0 > 0 ? sprintf("%.3f", f / f0) : "-"), m, p, g, cs, cs / s, d, v }'
 }
 
 for loss in $LOSSES; do
