@@ -17,7 +17,7 @@
 #   SBLIMP_BENCH_PROFILE   the Cyclone profile (default REPO_DIR/deploy/cyclonedds/loopback.xml)
 #   SBLIMP_BENCH_BASELINE  a second profile to run the same cases with, for
 #                          comparison (e.g. the untuned loopback.xml:
-#                          git show 434fc50:deploy/cyclonedds/loopback.xml > /tmp/old.xml)
+#                          git show a809160:deploy/cyclonedds/loopback.xml > /tmp/old.xml)
 #   SBLIMP_BENCH_SIM_S     sim seconds per case (default 20); 30 % and more
 #                          fly SBLIMP_BENCH_SIM_S_HIGH (default 10), the
 #                          baseline's lossy cases SBLIMP_BENCH_BASELINE_SIM_S
