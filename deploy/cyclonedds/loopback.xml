@@ -43,7 +43,7 @@
          until the tick ends, so a lost packet is noticed only at the
          writer's next periodic heartbeat: Cyclone's 100 ms made three
          blimps at 10 % loss run at 0.10x real time, 100x slower than
-         without loss. With this block, 3.4-4.3x (30 % loss: 1.3-1.6x,
+         without loss. With this block, 2.9-4.1x (30 % loss: 1.3-1.6x,
          was 0.02x); tests/bench/loss_bench.sh.
          - HeartbeatInterval 1.5 ms, and minsched (or the periodic heartbeat
            stays at its 20 ms floor) and min with it: a heartbeat asking
@@ -59,10 +59,10 @@
          - AutoReschedNackDelay 1.5 ms: a reader whose NACK or whose
            retransmission got lost asks again after one heartbeat period,
            not after 3 s.
-         Cost without loss: with keep-all writers the run is faster than
-         with Cyclone's timing (more frequent ACKs keep less unacknowledged
-         history); with keep-last writers those ACKs cost a fifth to two
-         fifths of the speed and a quarter more CPU. This is a second
+         Cost without loss: none with keep-all writers (WriterQos): the
+         untuned profile took 13-26 % more CPU (likely as each writer holds 100 ms
+         of unacknowledged samples); with keep-last writers the extra ACKs
+         cost a fifth to two fifths of the speed. This is a second
          Internal element (the Watermarks above are the first): Cyclone
          merges them. -->
     <Internal>
