@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   int domain = dds::DefaultDomain();
   int tick_timeout_ms = 1000;
   double ready_timeout_s = 10;
+  bool await_recorder = false;
   double realtime_factor = 1.0;
   app.add_option("--world", world_path, "world file (default: the one the swarm file names)")
       ->check(CLI::ExistingFile);
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   app.add_option("--ready-timeout", ready_timeout_s,
                  "lockstep: seconds to wait at the start for every agent")
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_flag("--await-recorder", await_recorder,
+               "wait at the start (within --ready-timeout) for a recorder on every writer");
   app.add_option("--rtf", realtime_factor, "realtime: sim seconds per wall second")
       ->check(CLI::Range(0.001, 1000.0));
   app.add_option("--summary", summary_path, "write the run summary as JSON here");
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
   }
   options.tick_timeout = std::chrono::milliseconds(tick_timeout_ms);
   options.ready_timeout = std::chrono::milliseconds(static_cast<long>(ready_timeout_s * 1000));
+  options.await_recorder = await_recorder;
   options.realtime_factor = realtime_factor;
   options.world_name = world.name;
 

@@ -21,6 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPollSlice{20};
+// How long the world waits at its end for its readers to acknowledge the
+// last samples (a dead agent still matched never does).
+constexpr std::chrono::milliseconds kAckTimeout{2000};
 
 dds::RunMode RunModeOf(SimMode mode) {
   return mode == SimMode::kLockstep ? dds::RunMode::kLockstep : dds::RunMode::kRealtime;
@@ -408,6 +411,26 @@ struct SimNode::Impl {
     return completed;
   }
 
+  // At the end, until every reader (the recorder above all) has what the
+  // world wrote: under packet loss the last ticks may still be on their
+  // way, and a writer let go of drops what is not acknowledged yet.
+  void WaitForAcks() {
+    const auto deadline = Clock::now() + kAckTimeout;
+    auto left = [&] {
+      return std::max(Clock::duration::zero(), deadline - Clock::now());
+    };
+    bool acked = sim_status.wait_for_acks(left()) == DDS_RETCODE_OK;
+    for (VehicleLink& v : vehicles)
+      for (dds_return_t rc : {v.sensor_tick.wait_for_acks(left()), v.tick.wait_for_acks(left()),
+                              v.mocap.wait_for_acks(left()), v.imu.wait_for_acks(left()),
+                              v.truth.wait_for_acks(left()), v.contact.wait_for_acks(left())})
+        acked = acked && rc == DDS_RETCODE_OK;
+    if (!acked)
+      spdlog::warn("not every reader acknowledged the last samples within {} ms (a dead agent, or "
+                   "the recording misses the end)",
+                   std::chrono::duration_cast<std::chrono::milliseconds>(kAckTimeout).count());
+  }
+
   // A vehicle whose agent left is no longer waited for (main thread).
   void StopAwaitingTheGone() {
     std::lock_guard<std::mutex> lock(answer_mutex);
@@ -428,8 +451,21 @@ struct SimNode::Impl {
            (v.sensor_tick.matched_reader_of(agent) || v.tick.matched_reader_of(agent));
   }
 
+  // Every writer of the world that a recorder reads (not SensorTick: its
+  // samples go out again on their own topics) has a recorder's reader.
+  bool RecorderHearsAll() const {
+    if (!sim_status.matched_recorder()) return false;
+    for (const VehicleLink& v : vehicles)
+      if (!v.tick.matched_recorder() ||
+          !v.mocap.matched_recorder() || !v.imu.matched_recorder() ||
+          !v.truth.matched_recorder() || !v.contact.matched_recorder())
+        return false;
+    return true;
+  }
+
   void WaitForReady(const std::atomic<bool>& stop) {
-    if (options.mode != SimMode::kLockstep || options.ready_timeout.count() == 0) {
+    const bool agents = options.mode == SimMode::kLockstep;
+    if (options.ready_timeout.count() == 0 || (!agents && !options.await_recorder)) {
       TakeStatuses();
       return;
     }
@@ -438,16 +474,18 @@ struct SimNode::Impl {
     while (!stop.load()) {
       TakeStatuses();
       std::string waiting;
-      for (const VehicleLink& v : vehicles)
-        if (!v.ready || !AgentHearsTicks(v)) waiting += " " + std::to_string(v.id);
+      if (agents)
+        for (const VehicleLink& v : vehicles)
+          if (!v.ready || !AgentHearsTicks(v)) waiting += " vehicle " + std::to_string(v.id);
+      if (options.await_recorder && !RecorderHearsAll()) waiting += " the recorder";
       if (waiting.empty()) return;
       if (Clock::now() >= deadline) {
-        spdlog::warn("starting without the agents of vehicles{} (not ready after {} ms)", waiting,
+        spdlog::warn("starting without{} (not ready after {} ms)", waiting,
                      options.ready_timeout.count());
         return;
       }
       if (Clock::now() >= next_log) {
-        spdlog::info("waiting for the agents of vehicles{}", waiting);
+        spdlog::info("waiting for{}", waiting);
         next_log = Clock::now() + std::chrono::seconds(2);
       }
       std::this_thread::sleep_for(kPollSlice);
@@ -590,6 +628,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     v.sensor_tick.flush();
     v.truth.flush();
   }
+  m.WaitForAcks();
 
   // Commands may still arrive: what they write is read under the lock.
   const std::lock_guard<std::mutex> lock(m.answer_mutex);

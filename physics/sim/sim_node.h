@@ -62,6 +62,11 @@ struct SimNodeOptions {
   /// [ms] lockstep: wall-clock wait at the start for every vehicle's agent
   /// to be ready, >= 0 (0: start at once).
   std::chrono::milliseconds ready_timeout{10000};
+  /// Wait at the start (within ready_timeout) until a recorder (a reader
+  /// of every partition, "*") is matched to each of the world's writers,
+  /// so the recording starts at tick 0 however slow discovery is (packet
+  /// loss); sblimp-launch asks for it.
+  bool await_recorder = false;
   /// [-] real time: sim seconds per wall second, (0, 1000].
   double realtime_factor = 1.0;
   /// [ticks] SimStatus is written every this many ticks, >= 1.

@@ -93,6 +93,8 @@ case_run() {  # case_run NAME PROFILE LOSS RUN
     'BEGIN { split(c, u, " "); cs = u[1] + u[2];
              printf "%-9s %4d%% %3d %6.1f %7.2f %6.2fx %6s %7d %7.0f %7s %8.2f %7.3f %-7s %s\n", n, l, r, s, w, f,
                     (f0 > 0 ? sprintf("%.3f", f / f0) : "-"), m, p, g, cs, cs / s, d, v }'
+  # A failed verdict says why (the launcher's last line).
+  if (( rc == 1 )); then grep '^verdict: ' "$TMP/launch.log" | tail -1 | sed 's/^/          /'; fi
 }
 
 for loss in $LOSSES; do

@@ -13,7 +13,7 @@ target_compile_definitions(physics_world_config_test PRIVATE
 # determinism with three responder processes, a killed agent counted as
 # missed ticks, bad files exit 2.
 if(SBLIMP_WITH_DDS)
-  # What sblimp-sim writes per tick and how it starts, in process (domains 105-106).
+  # What sblimp-sim writes per tick and how it starts, in process (domains 105, 106, 109).
   sblimp_add_gtest(NAME physics_sim_node_test SOURCES sim/sim_node_test.cpp
     LIBS sblimp::sim sblimp::config LABELS "unit;dds" DDS_DOMAIN 105)
   target_compile_definitions(physics_sim_node_test PRIVATE

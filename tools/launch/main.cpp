@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
                                          "--duration", std::to_string(duration_s), "--domain",
                                          domain_text, "--mode", mode, "--summary",
                                          (fs::path(run_dir) / "sim_summary.json").string(),
-                                         "--ready-timeout", "30"};
+                                         "--ready-timeout", "30", "--await-recorder"};
     if (seed >= 0) {
       sim_argv.push_back("--seed");
       sim_argv.push_back(std::to_string(seed));

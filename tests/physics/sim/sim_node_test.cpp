@@ -31,7 +31,8 @@ namespace {
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
 
-enum Offset : int { kSensorTickOffset = 0, kReadyOffset = 1 };
+// Domains 105, 106 and 109 (107-108 are world_guard_test's).
+enum Offset : int { kSensorTickOffset = 0, kReadyOffset = 1, kRecorderOffset = 4 };
 
 // Every sample of one topic in one vehicle's partition, taken until `count`
 // arrived or patience ran out.
@@ -239,6 +240,62 @@ TEST(SimNodeStart, AReadyAgentIsWaitedForUntilItsTickReaderIsMatched) {
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.front(), 0u) << "the agent missed the first tick";
   EXPECT_EQ(summary.missed_ticks, 3) << "one miss per tick: the agent never answers";
+}
+
+// With await_recorder the world starts only once a reader of every
+// partition (a recorder) is matched to each of its writers, so a recording
+// whose discovery is slow (packet loss) still starts at tick 0.
+TEST(SimNodeStart, AwaitsTheRecorderOnEveryWriter) {
+  const config::SwarmConfig swarm =
+      config::LoadSwarmConfig(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml");
+  const physics::WorldConfig world = physics::LoadWorldConfig(swarm.world_path);
+  physics::Simulation simulation(world, physics::SimulatedBlimps(swarm), 7);
+  const dds::RunMode mode = dds::RunMode::kRealtime;
+  const dds_domainid_t domain = TestDomain(kRecorderOffset);
+  dds::Participant world_side(domain);
+  dds::Participant recorder_side(domain);
+
+  SimNodeOptions options;
+  options.mode = SimMode::kRealtime;
+  options.await_recorder = true;
+  options.ready_timeout = std::chrono::milliseconds(20'000);
+  SimNode node(world_side, simulation, options);
+  const std::atomic<bool> stop{false};
+  SimRunSummary summary;
+  std::atomic<bool> done{false};
+  std::thread run([&] {
+    summary = node.Run(30'000'000, stop);  // 3 ticks
+    done = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  EXPECT_FALSE(done.load()) << "the world ran without its recorder";
+
+  // The recorder's readers, all partitions, one topic after the other: the
+  // world waits for the last one.
+  dds::Subscriber all(recorder_side, dds::kAllPartitions);
+  dds::Topic<sblimp_GroundTruth> truth_topic(recorder_side);
+  dds::Reader<sblimp_GroundTruth> truth(all, truth_topic,
+                                        dds::RecorderQos(dds::TopicQos<sblimp_GroundTruth>(mode)));
+  dds::Topic<sblimp_Tick> tick_topic(recorder_side);
+  dds::Reader<sblimp_Tick> ticks(all, tick_topic, dds::RecorderQos(dds::TopicQos<sblimp_Tick>(mode)));
+  dds::Topic<sblimp_MocapPose> mocap_topic(recorder_side);
+  dds::Reader<sblimp_MocapPose> mocap(all, mocap_topic,
+                                      dds::RecorderQos(dds::TopicQos<sblimp_MocapPose>(mode)));
+  dds::Topic<sblimp_Imu> imu_topic(recorder_side);
+  dds::Reader<sblimp_Imu> imu(all, imu_topic, dds::RecorderQos(dds::TopicQos<sblimp_Imu>(mode)));
+  dds::Topic<sblimp_ContactEvent> contact_topic(recorder_side);
+  dds::Reader<sblimp_ContactEvent> contacts(
+      all, contact_topic, dds::RecorderQos(dds::TopicQos<sblimp_ContactEvent>(mode)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_FALSE(done.load()) << "the world started before the recorder read SimStatus";
+  dds::Topic<sblimp_SimStatus> status_topic(recorder_side);
+  dds::Reader<sblimp_SimStatus> status(all, status_topic,
+                                       dds::RecorderQos(dds::TopicQos<sblimp_SimStatus>(mode)));
+  run.join();
+  EXPECT_EQ(summary.ticks, 3u);
+  const std::vector<sblimp_GroundTruth> recorded = TakeAll(truth, 4);
+  ASSERT_FALSE(recorded.empty());
+  EXPECT_EQ(recorded.front().header.stamp_ns, 0) << "the recording missed tick 0";
 }
 
 }  // namespace

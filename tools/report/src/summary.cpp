@@ -211,9 +211,8 @@ std::string JsonList(const std::vector<std::string>& items) {
   return out + "]";
 }
 
-}  // namespace
-
-SimSummary ReadSimSummary(const std::string& path) {
+// A whole file parsed as one JSON object; ReportError names the file.
+Json ReadJsonObject(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ReportError("cannot read " + path);
   std::ostringstream text;
@@ -226,6 +225,13 @@ SimSummary ReadSimSummary(const std::string& path) {
     throw ReportError(path + ": " + e.what());
   }
   if (doc.kind != Json::Kind::kObject) throw ReportError(path + ": not a JSON object");
+  return doc;
+}
+
+}  // namespace
+
+SimSummary ReadSimSummary(const std::string& path) {
+  const Json doc = ReadJsonObject(path);
   SimSummary r;
   ReadString(doc, "mode", r.mode);
   ReadString(doc, "world", r.world);
@@ -264,18 +270,7 @@ SimSummary ReadSimSummary(const std::string& path) {
 }
 
 LaunchRecord ReadLaunchRecord(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReportError("cannot read " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
-  Json doc;
-  try {
-    doc = JsonParser(s).ParseDocument();
-  } catch (const ReportError& e) {
-    throw ReportError(path + ": " + e.what());
-  }
-  if (doc.kind != Json::Kind::kObject) throw ReportError(path + ": not a JSON object");
+  const Json doc = ReadJsonObject(path);
   LaunchRecord r;
   std::int64_t world = 0;
   ReadNumber(doc, "world_exit_code", world);

@@ -10,7 +10,9 @@
 
 #include <dds/dds.h>
 
+#include <chrono>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sblimp/dds/entity.h"
@@ -48,6 +50,14 @@ class Writer {
   /// (dds_write_flush); a no-op without batching.
   void flush() noexcept { dds_write_flush(entity_.get()); }
 
+  /// Waits until every matched reliable reader has acknowledged what was
+  /// written, at most `timeout`: DDS_RETCODE_OK, or DDS_RETCODE_TIMEOUT.
+  /// Before a process lets go of a writer, so its last samples are not
+  /// dropped while a reader (the recorder) still needs a re-send.
+  dds_return_t wait_for_acks(std::chrono::nanoseconds timeout) const noexcept {
+    return dds_wait_for_acks(entity_.get(), static_cast<dds_duration_t>(timeout.count()));
+  }
+
   /// Readers matched right now. Discovery only: a dead reader stays matched
   /// for its lease duration, so this is no sign of life.
   std::int32_t matched_readers() const noexcept {
@@ -64,6 +74,30 @@ class Writer {
         detail::MatchedParticipants(entity_.get(), matched_readers(), dds_get_matched_subscriptions,
                                     dds_get_matched_subscription_data),
         participant_key);
+  }
+  /// True when a reader of every partition ("*": a recorder) is matched
+  /// right now. Discovery only, as matched_readers().
+  bool matched_recorder() const {
+    std::vector<dds_instance_handle_t> handles(static_cast<std::size_t>(matched_readers()) + 4);
+    const dds_return_t n = dds_get_matched_subscriptions(entity_.get(), handles.data(), handles.size());
+    for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < handles.size(); ++i) {
+      dds_builtintopic_endpoint_t* e =
+          dds_get_matched_subscription_data(entity_.get(), handles[static_cast<std::size_t>(i)]);
+      if (e == nullptr) continue;  // unmatched meanwhile
+      std::uint32_t count = 0;
+      char** names = nullptr;
+      bool all = false;
+      if (dds_qget_partition(e->qos, &count, &names)) {
+        for (std::uint32_t k = 0; k < count; ++k) {
+          all = all || std::string(names[k]) == kAllPartitions;
+          dds_free(names[k]);
+        }
+        dds_free(names);
+      }
+      dds_builtintopic_free_endpoint(e);
+      if (all) return true;
+    }
+    return false;
   }
   /// The sequence number the next write() will stamp.
   std::uint64_t next_seq() const noexcept { return next_seq_; }
