@@ -37,9 +37,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "children.h"
 #include "live_view.h"
@@ -269,12 +271,21 @@ int main(int argc, char** argv) {
     std::cout << "verdict: FAILED: the world refused to start (see " << logs << "/sim.log)\n";
     return 2;
   }
+  // What the launcher itself knows of a failure, for a verdict line that
+  // must appear even when the report could not say it (a full disk).
+  std::vector<std::string> own_reasons;
+  if (sim_code != 0) own_reasons.push_back("the world ended with code " + std::to_string(sim_code));
+  for (const report::LaunchRecord::Child& c : record.children)
+    if (c.ended_early)
+      own_reasons.push_back(c.name + " died during the run (code " + std::to_string(c.exit_code) +
+                            ") and was not restarted");
   {
     std::ofstream out(fs::path(run_dir) / "launch.json", std::ios::trunc);
     out << report::LaunchJson(record);
+    out.close();  // a full disk shows here, not at the write
     if (!out) {
       std::cerr << "sblimp-launch: cannot write " << run_dir << "/launch.json\n";
-      return 1;
+      own_reasons.push_back("cannot write " + run_dir + "/launch.json (disk full?)");
     }
   }
   // The scores, the summary, the plots and the verdict, from the recording.
@@ -286,10 +297,19 @@ int main(int argc, char** argv) {
   }
   std::cout << "run folder: " << run_dir << "\n";
   std::ifstream report_log(logs + "/report.log");
-  std::cout << report_log.rdbuf();  // ends with the verdict
+  const std::string report_text((std::istreambuf_iterator<char>(report_log)),
+                                std::istreambuf_iterator<char>());
+  std::cout << report_text;  // ends with the verdict
   const int report_code = report.children()[0].exit_code;
-  if (report_code != 0 && report_code != 3)
-    std::cout << "verdict: FAILED: sblimp-report ended with code " << report_code << " (see "
-              << logs << "/report.log)\n";
-  return report_code == 0 ? 0 : 1;
+  const bool report_said_it = report_text.find("\nverdict: ") != std::string::npos;
+  const bool report_failed = report_code != 0 && (report_code != 3 || !report_said_it);
+  if (report_failed || (report_code == 0 && !own_reasons.empty())) {
+    if (report_failed)
+      own_reasons.push_back("sblimp-report ended with code " + std::to_string(report_code) +
+                            (report_said_it ? "" : " and its verdict is not in " + logs + "/report.log"));
+    std::string line = "verdict: FAILED: ";
+    for (std::size_t i = 0; i < own_reasons.size(); ++i) line += (i ? "; " : "") + own_reasons[i];
+    std::cout << line << "\n";
+  }
+  return report_code == 0 && own_reasons.empty() ? 0 : 1;
 }
