@@ -1,27 +1,76 @@
 #include "sblimp/config/strict_yaml.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace sblimp::config {
 
+namespace {
+
+// Every mapping of the tree, depth first: a key given twice is an error at
+// its second place. `path` is the dotted key path of `node` ("" at the top).
+void RefuseDuplicateKeys(const YAML::Node& node, const std::string& path,
+                         const std::string& source, int depth) {
+  if (depth > 64) return;  // yaml-cpp itself refuses deeper documents
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      RefuseDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, depth + 1);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& item : node) {
+    const std::string key = item.first.IsScalar() ? item.first.Scalar() : "?";
+    const std::string at = path.empty() ? key : path + "." + key;
+    const YAML::Mark mark = item.first.Mark();
+    const auto [it, added] = first_line.emplace(key, mark.line + 1);
+    if (!added) {
+      std::ostringstream msg;
+      msg << source << ":" << mark.line + 1 << ":" << mark.column + 1 << ": " << at
+          << ": is given twice (first on line " << it->second << ")";
+      throw ConfigError(msg.str());
+    }
+    RefuseDuplicateKeys(item.second, at, source, depth + 1);
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     std::ostringstream msg;
     msg << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
     throw ConfigError(msg.str());
   }
+  RefuseDuplicateKeys(root, "", source, 0);
+  return root;
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream f(path);
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw ConfigError(path + ": cannot be read");
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError(path + ": is not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxConfigBytes)
+    throw ConfigError(path + ": is " + std::to_string(size) + " bytes, more than the " +
+                      std::to_string(kMaxConfigBytes) + " a config file may have");
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw ConfigError(path + ": cannot be read");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return text.str();
+  std::string text(static_cast<std::size_t>(kMaxConfigBytes) + 1, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  if (text.size() > kMaxConfigBytes)  // it grew while being read
+    throw ConfigError(path + ": is more than the " + std::to_string(kMaxConfigBytes) +
+                      " bytes a config file may have");
+  return text;
 }
 
 StrictMap::StrictMap(const YAML::Node& node, std::string path, const std::string& source)

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include <filesystem>
 #include <variant>
 
@@ -136,6 +139,55 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
       EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
     }
   }
+}
+
+// Strict means a key given twice is refused, not the first or last one
+// silently kept; and a file that is no config (a device, a folder, a huge
+// file) is refused before it is read.
+TEST(StrictFiles, DuplicateKeysAndFilesThatAreNoConfig) {
+  const std::string head = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
+  const std::string one = "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n";
+  const struct {
+    const char* what;
+    std::string yaml;
+    const char* expect;
+  } cases[] = {
+      {"world twice", head + "world: other.yaml\n" + one,
+       "s.yaml:3:1: world: is given twice (first on line 1)"},
+      {"id twice", head + "vehicles:\n  - {id: 1, id: 2, start: {p_W_m: [0, 0, 1]}}\n",
+       "s.yaml:4:13: vehicles[0].id: is given twice (first on line 4)"},
+      {"parameter twice", head + "all: {params: {body.mass_kg: 0.06, body.mass_kg: 0.07}}\n" + one,
+       "all.params.body.mass_kg: is given twice"},
+      {"tolerance twice", head + "verdict: {missed_ticks_max: 1, missed_ticks_max: 2}\n" + one,
+       "verdict.missed_ticks_max: is given twice"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      ParseSwarmConfig(c.yaml, "s.yaml", "/d");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+  auto refused = [](const std::string& path, const std::string& expect) {
+    try {
+      LoadSwarmConfig(path);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  };
+  refused("/dev/zero", "/dev/zero: is not a regular file");
+  refused(::testing::TempDir(), "is not a regular file");
+  refused("/no/such/swarm.yaml", "/no/such/swarm.yaml: cannot be read");
+  const std::string big = ::testing::TempDir() + "sblimp_big_swarm.yaml";
+  {
+    std::ofstream out(big);
+    out << head << one << "# " << std::string(kMaxConfigBytes, 'x') << "\n";
+  }
+  refused(big, "more than the 1048576 a config file may have");
+  std::remove(big.c_str());
 }
 
 TEST(SwarmConfig, VerdictTolerancesAndRecorderRestart) {

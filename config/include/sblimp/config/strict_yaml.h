@@ -12,6 +12,7 @@
 #include <functional>
 #include <initializer_list>
 #include <set>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -21,9 +22,17 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Parses YAML text; syntax errors become ConfigErrors naming source:line.
+/// [bytes] The largest config file read: a swarm of a thousand blimps is
+/// well under it; anything larger is a mistake (a log, /dev/zero).
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+
+/// Parses YAML text; syntax errors become ConfigErrors naming source:line,
+/// and so does a key given twice in one mapping ("source:LINE:COLUMN:
+/// path.key: is given twice (first on line N)"), which YAML parsers keep
+/// silently.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
-/// Reads a whole file; an unreadable one is a ConfigError.
+/// Reads a whole file; a ConfigError when it is unreadable, not a regular
+/// file (a folder, a device, a pipe) or larger than kMaxConfigBytes.
 std::string ReadFile(const std::string& path);
 
 class StrictMap {
