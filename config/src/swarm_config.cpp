@@ -232,7 +232,7 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
     if (m.Has("lift_loss")) {
       StrictMap loss = m.Map("lift_loss");
       v.lift_loss_at_s = loss.Number("at_s", 0, 1e6);
-      v.lift_loss_g = loss.Number("mass_g", -100, 100);
+      v.lift_loss_g = loss.Number("mass_g", 0, 100);  // a leak loses lift; it never adds any
       loss.Finish();
     }
     if (m.Has("hardware")) {

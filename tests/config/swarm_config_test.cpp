@@ -158,6 +158,8 @@ TEST(StrictFiles, DuplicateKeysAndFilesThatAreNoConfig) {
        "s.yaml:4:13: vehicles[0].id: is given twice (first on line 4)"},
       {"parameter twice", head + "all: {params: {body.mass_kg: 0.06, body.mass_kg: 0.07}}\n" + one,
        "all.params.body.mass_kg: is given twice"},
+      {"negative leak", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, lift_loss: {at_s: 1, mass_g: -100}}\n",
+       "vehicles[0].lift_loss.mass_g: = -100 is outside"},
       {"tolerance twice", head + "verdict: {missed_ticks_max: 1, missed_ticks_max: 2}\n" + one,
        "verdict.missed_ticks_max: is given twice"},
   };

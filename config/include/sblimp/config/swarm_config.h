@@ -86,10 +86,10 @@ struct VehicleEntry {
   HardwareLink hardware;             ///< meaningful when hardware_uri is set
   bool restart_on_failure = false;
   /// A helium leak in sim: at lift_loss_at_s the world's true buoyancy
-  /// drops by lift_loss_g grams of lift (g * 1e-3 * g0 newtons; negative
-  /// adds lift). The agent is not told. lift_loss_at_s < 0: none.
+  /// drops by lift_loss_g grams of lift (g * 1e-3 * g0 newtons). The agent
+  /// is not told. lift_loss_at_s < 0: none.
   double lift_loss_at_s = -1;
-  double lift_loss_g = 0;  ///< [g] [-100, 100]
+  double lift_loss_g = 0;  ///< [g] [0, 100]: a leak never adds lift
   int line = 0;                      ///< where the entry starts, for later errors
 };
 
