@@ -71,6 +71,54 @@ std::string DefaultRunDir(const std::string& swarm_path) {
   return (fs::path("runs") / (fs::path(swarm_path).stem().string() + "-" + stamp)).string();
 }
 
+// Writes launch.json, runs sblimp-report on the run folder and prints its
+// table and verdict; returns the launcher's exit code (0 clean, 1 failed).
+// The verdict line appears however the run ended: when the report cannot
+// give it (a full disk), the launcher prints its own, from what it knows.
+int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
+                     const sblimp::report::LaunchRecord& record, int sim_code) {
+  using namespace sblimp;
+  std::vector<std::string> own_reasons;
+  if (sim_code != 0) own_reasons.push_back("the world ended with code " + std::to_string(sim_code));
+  for (const report::LaunchRecord::Child& c : record.children)
+    if (c.ended_early)
+      own_reasons.push_back(c.name + " died during the run (code " + std::to_string(c.exit_code) +
+                            ") and was not restarted");
+  {
+    std::ofstream out(fs::path(run_dir) / "launch.json", std::ios::trunc);
+    out << report::LaunchJson(record);
+    out.close();  // a full disk shows here, not at the write
+    if (!out) {
+      std::cerr << "sblimp-launch: cannot write " << run_dir << "/launch.json\n";
+      own_reasons.push_back("cannot write " + run_dir + "/launch.json (disk full?)");
+    }
+  }
+  // The scores, the summary, the plots and the verdict, from the recording.
+  launch::Children report;
+  report.Start({"report", {Binary(SBLIMP_REPORT_EXE), run_dir}, logs + "/report.log", false, 0});
+  while (report.Running(0)) {
+    report.Poll([](const launch::ChildState&, bool) {});
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::cout << "run folder: " << run_dir << "\n";
+  std::ifstream report_log(logs + "/report.log");
+  const std::string report_text((std::istreambuf_iterator<char>(report_log)),
+                                std::istreambuf_iterator<char>());
+  std::cout << report_text;  // ends with the verdict
+  const int report_code = report.children()[0].exit_code;
+  const bool report_said_it = report_text.find("\nverdict: ") != std::string::npos;
+  const bool report_failed = report_code != 0 && (report_code != 3 || !report_said_it);
+  if (report_failed || (report_code == 0 && !own_reasons.empty())) {
+    if (report_failed)
+      own_reasons.push_back("sblimp-report ended with code " + std::to_string(report_code) +
+                            (report_said_it ? "" : " and its verdict is not in " + logs + "/report.log"));
+    std::string line = "verdict: FAILED: ";
+    for (std::size_t i = 0; i < own_reasons.size(); ++i) line += (i ? "; " : "") + own_reasons[i];
+    std::cout << line << "\n";
+  }
+  return report_code == 0 && own_reasons.empty() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -271,45 +319,5 @@ int main(int argc, char** argv) {
     std::cout << "verdict: FAILED: the world refused to start (see " << logs << "/sim.log)\n";
     return 2;
   }
-  // What the launcher itself knows of a failure, for a verdict line that
-  // must appear even when the report could not say it (a full disk).
-  std::vector<std::string> own_reasons;
-  if (sim_code != 0) own_reasons.push_back("the world ended with code " + std::to_string(sim_code));
-  for (const report::LaunchRecord::Child& c : record.children)
-    if (c.ended_early)
-      own_reasons.push_back(c.name + " died during the run (code " + std::to_string(c.exit_code) +
-                            ") and was not restarted");
-  {
-    std::ofstream out(fs::path(run_dir) / "launch.json", std::ios::trunc);
-    out << report::LaunchJson(record);
-    out.close();  // a full disk shows here, not at the write
-    if (!out) {
-      std::cerr << "sblimp-launch: cannot write " << run_dir << "/launch.json\n";
-      own_reasons.push_back("cannot write " + run_dir + "/launch.json (disk full?)");
-    }
-  }
-  // The scores, the summary, the plots and the verdict, from the recording.
-  launch::Children report;
-  report.Start({"report", {Binary(SBLIMP_REPORT_EXE), run_dir}, logs + "/report.log", false, 0});
-  while (report.Running(0)) {
-    report.Poll([](const launch::ChildState&, bool) {});
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::cout << "run folder: " << run_dir << "\n";
-  std::ifstream report_log(logs + "/report.log");
-  const std::string report_text((std::istreambuf_iterator<char>(report_log)),
-                                std::istreambuf_iterator<char>());
-  std::cout << report_text;  // ends with the verdict
-  const int report_code = report.children()[0].exit_code;
-  const bool report_said_it = report_text.find("\nverdict: ") != std::string::npos;
-  const bool report_failed = report_code != 0 && (report_code != 3 || !report_said_it);
-  if (report_failed || (report_code == 0 && !own_reasons.empty())) {
-    if (report_failed)
-      own_reasons.push_back("sblimp-report ended with code " + std::to_string(report_code) +
-                            (report_said_it ? "" : " and its verdict is not in " + logs + "/report.log"));
-    std::string line = "verdict: FAILED: ";
-    for (std::size_t i = 0; i < own_reasons.size(); ++i) line += (i ? "; " : "") + own_reasons[i];
-    std::cout << line << "\n";
-  }
-  return report_code == 0 && own_reasons.empty() ? 0 : 1;
+  return ReportAndVerdict(run_dir, logs, record, sim_code);
 }
