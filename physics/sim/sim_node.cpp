@@ -24,6 +24,7 @@ constexpr std::chrono::milliseconds kPollSlice{20};
 // How long the world waits at its end for its readers to acknowledge the
 // last samples (a dead agent still matched never does).
 constexpr std::chrono::milliseconds kAckTimeout{2000};
+constexpr std::chrono::milliseconds kInterruptedAckTimeout{200};
 
 dds::RunMode RunModeOf(SimMode mode) {
   return mode == SimMode::kLockstep ? dds::RunMode::kLockstep : dds::RunMode::kRealtime;
@@ -414,8 +415,11 @@ struct SimNode::Impl {
   // At the end, until every reader (the recorder above all) has what the
   // world wrote: under packet loss the last ticks may still be on their
   // way, and a writer let go of drops what is not acknowledged yet.
-  void WaitForAcks() {
-    const auto deadline = Clock::now() + kAckTimeout;
+  // Stopped by a signal, the readers may be stopping too (the launcher
+  // killed, every child told at once): wait briefly, not kAckTimeout.
+  void WaitForAcks(bool interrupted) {
+    const auto timeout = interrupted ? kInterruptedAckTimeout : kAckTimeout;
+    const auto deadline = Clock::now() + timeout;
     auto left = [&] {
       return std::max(Clock::duration::zero(), deadline - Clock::now());
     };
@@ -428,7 +432,7 @@ struct SimNode::Impl {
     if (!acked)
       spdlog::warn("not every reader acknowledged the last samples within {} ms (a dead agent, or "
                    "the recording misses the end)",
-                   std::chrono::duration_cast<std::chrono::milliseconds>(kAckTimeout).count());
+                   std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count());
   }
 
   // A vehicle whose agent left is no longer waited for (main thread).
@@ -628,7 +632,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     v.sensor_tick.flush();
     v.truth.flush();
   }
-  m.WaitForAcks();
+  m.WaitForAcks(stop.load());
 
   // Commands may still arrive: what they write is read under the lock.
   const std::lock_guard<std::mutex> lock(m.answer_mutex);
