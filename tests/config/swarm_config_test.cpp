@@ -74,6 +74,7 @@ TEST(SwarmConfig, LayersMergeAndTrueAndBelievedStayApart) {
 
 TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
   const std::string head = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
+  const std::string one_vehicle = "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n";
   const struct {
     const char* what;
     std::string yaml;
@@ -129,6 +130,17 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
        "vehicles[0].hardware.controller: must be a whole number"},
       {"unknown hardware key", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, rate_hz: 5}}\n",
        "vehicles[0].hardware.rate_hz"},
+      // Strict: a key given twice is refused, not the first or last kept.
+      {"world twice", head + "world: other.yaml\n" + one_vehicle,
+       "s.yaml:3:1: world: is given twice (first on line 1)"},
+      {"id twice", head + "vehicles:\n  - {id: 1, id: 2, start: {p_W_m: [0, 0, 1]}}\n",
+       "s.yaml:4:13: vehicles[0].id: is given twice (first on line 4)"},
+      {"parameter twice", head + "all: {params: {body.mass_kg: 0.06, body.mass_kg: 0.07}}\n" + one_vehicle,
+       "all.params.body.mass_kg: is given twice"},
+      {"negative leak", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, lift_loss: {at_s: 1, mass_g: -100}}\n",
+       "vehicles[0].lift_loss.mass_g: = -100 is outside"},
+      {"tolerance twice", head + "verdict: {missed_ticks_max: 1, missed_ticks_max: 2}\n" + one_vehicle,
+       "verdict.missed_ticks_max: is given twice"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);
@@ -141,37 +153,11 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
   }
 }
 
-// Strict means a key given twice is refused, not the first or last one
-// silently kept; and a file that is no config (a device, a folder, a huge
-// file) is refused before it is read.
-TEST(StrictFiles, DuplicateKeysAndFilesThatAreNoConfig) {
+// A file that is no config (a device, a folder, a huge file) is refused
+// before it is read.
+TEST(StrictFiles, FilesThatAreNoConfigAreRefused) {
   const std::string head = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
   const std::string one = "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n";
-  const struct {
-    const char* what;
-    std::string yaml;
-    const char* expect;
-  } cases[] = {
-      {"world twice", head + "world: other.yaml\n" + one,
-       "s.yaml:3:1: world: is given twice (first on line 1)"},
-      {"id twice", head + "vehicles:\n  - {id: 1, id: 2, start: {p_W_m: [0, 0, 1]}}\n",
-       "s.yaml:4:13: vehicles[0].id: is given twice (first on line 4)"},
-      {"parameter twice", head + "all: {params: {body.mass_kg: 0.06, body.mass_kg: 0.07}}\n" + one,
-       "all.params.body.mass_kg: is given twice"},
-      {"negative leak", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, lift_loss: {at_s: 1, mass_g: -100}}\n",
-       "vehicles[0].lift_loss.mass_g: = -100 is outside"},
-      {"tolerance twice", head + "verdict: {missed_ticks_max: 1, missed_ticks_max: 2}\n" + one,
-       "verdict.missed_ticks_max: is given twice"},
-  };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(c.what);
-    try {
-      ParseSwarmConfig(c.yaml, "s.yaml", "/d");
-      ADD_FAILURE() << "accepted";
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
-    }
-  }
   auto refused = [](const std::string& path, const std::string& expect) {
     try {
       LoadSwarmConfig(path);
