@@ -171,6 +171,11 @@ int main(int argc, char** argv) {
                  "started separately on the motion-capture network\n";
   if (run_dir.empty()) run_dir = DefaultRunDir(swarm_path);
   std::error_code ec;
+  // A run folder used before: what the last run wrote must not pass for
+  // this one's (a world that fails to write its summary, logs appended to).
+  for (const char* stale : {"logs", "sim_summary.json", "bridge_summary.json", "summary.json",
+                            "launch.json", "plots"})
+    fs::remove_all(fs::path(run_dir) / stale, ec);
   fs::create_directories(fs::path(run_dir) / "logs", ec);
   if (ec) {
     std::cerr << "sblimp-launch: cannot create " << run_dir << ": " << ec.message() << "\n";
