@@ -81,9 +81,7 @@ int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
   std::vector<std::string> own_reasons;
   if (sim_code != 0) own_reasons.push_back("the world ended with code " + std::to_string(sim_code));
   for (const report::LaunchRecord::Child& c : record.children)
-    if (c.ended_early)
-      own_reasons.push_back(c.name + " died during the run (code " + std::to_string(c.exit_code) +
-                            ") and was not restarted");
+    if (c.ended_early) own_reasons.push_back(report::DiedReason(c));
   {
     std::ofstream out(fs::path(run_dir) / "launch.json", std::ios::trunc);
     out << report::LaunchJson(record);

@@ -10,6 +10,8 @@
 
 #include "detail/sql.h"
 #include "sblimp.h"
+#include "sblimp/dds/topics.h"
+#include "sblimp/record/sample_fields.h"
 #include "sblimp/report/report.h"
 
 namespace sblimp::report {
@@ -19,11 +21,17 @@ namespace {
 // the world's last tick and its final publish.
 constexpr double kCoverageSlack_s = 0.1;
 
-// Sensor-profile topics: best effort in real time (qos.h), so a loss there
-// is named, not a failure.
+// Sensor-profile topics (TopicTraits<T>::kUse): best effort in real time,
+// so a loss there is named, not a failure.
 bool IsSensorTopic(const std::string& topic) {
-  static const std::set<std::string> kSensor = {"Tick", "SensorTick", "MocapPose", "Imu",
-                                                 "GroundTruth", "ContactEvent"};
+  static const std::set<std::string> kSensor = [] {
+    std::set<std::string> names;
+    record::ForEachTopicType([&](auto tag) {
+      using T = typename decltype(tag)::type;
+      if (dds::TopicTraits<T>::kUse == dds::QosUse::kSensor) names.insert(record::TableName<T>());
+    });
+    return names;
+  }();
   return kSensor.count(topic) > 0;
 }
 
@@ -92,6 +100,11 @@ void LoadLatch(const record::RecordDb& db, std::uint16_t id, std::int64_t origin
 
 }  // namespace
 
+std::string DiedReason(const LaunchRecord::Child& child) {
+  return child.name + " died during the run (code " + std::to_string(child.exit_code) +
+         ") and was not restarted";
+}
+
 bool VehicleTimeline::flagged() const {
   return !std::isnan(agent_lost_s) || !std::isnan(watchdog_hold_s) ||
          !std::isnan(watchdog_stop_s) || !std::isnan(latched_s) || lost_samples > 0;
@@ -127,8 +140,7 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
       fail("the world ended with code " + std::to_string(launch->world_exit_code));
     for (const LaunchRecord::Child& c : launch->children) {
       if (c.ended_early)
-        fail(c.name + " died during the run (code " + std::to_string(c.exit_code) +
-             ") and was not restarted");
+        fail(DiedReason(c));
       else if (c.restarts > 0 && c.name != "record")
         note(c.name + " restarted " + std::to_string(c.restarts) + "x");
     }

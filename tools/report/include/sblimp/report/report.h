@@ -124,6 +124,9 @@ struct LaunchRecord {
   std::int64_t recorder_restarts_max = 0;
 };
 
+/// The verdict's reason for a child that ended during the run.
+std::string DiedReason(const LaunchRecord::Child& child);
+
 /// Reads launch.json. Throws ReportError when unreadable or no object.
 LaunchRecord ReadLaunchRecord(const std::string& path);
 /// launch.json's text.
