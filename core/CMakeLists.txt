@@ -12,6 +12,7 @@ add_library(sblimp_core STATIC
   src/supervisor.cpp
   src/estimator.cpp
   src/flight_computer.cpp
+  src/input_clock.cpp
 )
 add_library(sblimp::core ALIAS sblimp_core)
 target_include_directories(sblimp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@
 #include <set>
 #include <variant>
 
+#include "sblimp/core/flight_computer.h"
 #include "sblimp/link/uri.h"
 
 namespace sblimp::config {
@@ -71,9 +72,16 @@ core::YawSpec ReadYaw(StrictMap& m) {
   return yaw;
 }
 
+// A number of a mission, held to core's mission table (the same ranges a
+// live Mission is held to).
+double Number(StrictMap& m, const char* key, const core::MissionLimit& limit) {
+  return m.Number(key, limit.min, limit.max);
+}
+
 // One mission: a one-key mapping naming its kind.
 void ReadMission(const YAML::Node& node, const std::string& path, const std::string& source,
-                 VehicleEntry* v) {
+                 const core::GeofenceParams& fence, VehicleEntry* v) {
+  using namespace core::mission_limits;
   StrictMap outer(node, path, source);
   if (node.size() != 1)
     outer.Fail(node, path, "must name one mission (hover, circle, helix, figure_eight, waypoints, land)");
@@ -87,8 +95,8 @@ void ReadMission(const YAML::Node& node, const std::string& path, const std::str
   } else if (kind == "circle") {
     core::CircleSpec s;
     s.center_W_m = m.Vector("center_W_m");
-    s.radius_m = m.Number("radius_m", 1e-3, 100);
-    s.speed_mps = m.Number("speed_mps", 1e-4, 5);
+    s.radius_m = Number(m, "radius_m", kRadius_m);
+    s.speed_mps = Number(m, "speed_mps", kSpeed_mps);
     const std::string plane = m.Choice("plane", {"xy", "xz", "yz"}, "xy");
     s.plane = plane == "xy"   ? core::CirclePlane::kXY
               : plane == "xz" ? core::CirclePlane::kXZ
@@ -102,22 +110,22 @@ void ReadMission(const YAML::Node& node, const std::string& path, const std::str
     core::HelixSpec s;
     const YAML::Node c = m.Take("center_xy_W_m");
     if (!c.IsSequence() || c.size() != 2) m.Fail(c, m.Key("center_xy_W_m"), "must be a list of 2 numbers");
-    s.center_xy_W_m = {m.ToNumber(c[0], m.Key("center_xy_W_m[0]"), -1e4, 1e4),
-                       m.ToNumber(c[1], m.Key("center_xy_W_m[1]"), -1e4, 1e4)};
-    s.radius_m = m.Number("radius_m", 1e-3, 100);
-    s.z_start_m = m.Number("z_start_m", -100, 100);
-    s.z_end_m = m.Number("z_end_m", -100, 100);
-    s.speed_start_mps = m.Number("speed_start_mps", 1e-4, 5);
-    s.speed_end_mps = m.Number("speed_end_mps", 1e-4, 5);
-    s.duration_s = m.Number("duration_s", 1e-3, 1e6);
+    s.center_xy_W_m = {m.ToNumber(c[0], m.Key("center_xy_W_m[0]"), kCoordinate_m.min, kCoordinate_m.max),
+                       m.ToNumber(c[1], m.Key("center_xy_W_m[1]"), kCoordinate_m.min, kCoordinate_m.max)};
+    s.radius_m = Number(m, "radius_m", kRadius_m);
+    s.z_start_m = Number(m, "z_start_m", kHeight_m);
+    s.z_end_m = Number(m, "z_end_m", kHeight_m);
+    s.speed_start_mps = Number(m, "speed_start_mps", kSpeed_mps);
+    s.speed_end_mps = Number(m, "speed_end_mps", kSpeed_mps);
+    s.duration_s = Number(m, "duration_s", kDuration_s);
     s.yaw = ReadYaw(m);
     v->mission = s;
   } else if (kind == "figure_eight") {
     core::FigureEightSpec s;
     s.center_W_m = m.Vector("center_W_m");
-    s.half_width_m = m.Number("half_width_m", 1e-3, 100);
-    s.half_height_m = m.Number("half_height_m", 1e-3, 100);
-    s.period_s = m.Number("period_s", 1e-3, 1e6);
+    s.half_width_m = Number(m, "half_width_m", kRadius_m);
+    s.half_height_m = Number(m, "half_height_m", kRadius_m);
+    s.period_s = Number(m, "period_s", kDuration_s);
     s.yaw = ReadYaw(m);
     v->mission = s;
   } else if (kind == "waypoints") {
@@ -127,7 +135,7 @@ void ReadMission(const YAML::Node& node, const std::string& path, const std::str
       m.Fail(pts, m.Key("points_W_m"), "must be a list of [x, y, z] points");
     for (std::size_t i = 0; i < pts.size(); ++i)
       s.points_W_m.push_back(m.ToVector(pts[i], m.Key("points_W_m[" + std::to_string(i) + "]")));
-    s.cruise_speed_mps = m.Number("cruise_speed_mps", 1e-4, 5);
+    s.cruise_speed_mps = Number(m, "cruise_speed_mps", kSpeed_mps);
     s.yaw = ReadYaw(m);
     v->mission = s;
   } else if (kind == "land") {
@@ -140,6 +148,9 @@ void ReadMission(const YAML::Node& node, const std::string& path, const std::str
   if (v->mission) {
     const core::Status s = core::Validate(*v->mission);
     if (!s) m.Fail(m.node(), m.Key(s.field()), s.reason());
+    // A live mission must stay inside the fence too (the agent refuses it).
+    if (const core::Status f = core::CheckInsideGeofence(*v->mission, fence); !f)
+      outer.Fail(node, path, f.reason());
   }
 }
 
@@ -225,7 +236,10 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
       start.Finish();
     }
     if (m.Has("mission")) {
-      ReadMission(m.Take("mission"), m.Key("mission"), source, &v);
+      core::GeofenceParams fence;
+      fence.min_W_m = c.geofence_min_W_m;
+      fence.max_W_m = c.geofence_max_W_m;
+      ReadMission(m.Take("mission"), m.Key("mission"), source, fence, &v);
     } else {
       v.mission = core::HoverSpec{v.start_p_W_m, v.start_yaw_rad};
     }

@@ -47,6 +47,23 @@ FlightComputer::FlightComputer(const FlightComputerParams& params)
       estimator_(params.estimator, params.believed),
       controller_(params.believed) {}
 
+Status CheckInsideGeofence(const TrajectorySpec& spec, const GeofenceParams& fence) {
+  if (!fence.enabled) return Status::Ok();
+  Eigen::Vector3d lo, hi;
+  PathBounds(spec, &lo, &hi);
+  static constexpr const char* kBelow[3] = {"path leaves the geofence (below min x)",
+                                            "path leaves the geofence (below min y)",
+                                            "path leaves the geofence (below min z)"};
+  static constexpr const char* kAbove[3] = {"path leaves the geofence (above max x)",
+                                            "path leaves the geofence (above max y)",
+                                            "path leaves the geofence (above max z)"};
+  for (int i = 0; i < 3; ++i) {
+    if (lo[i] < fence.min_W_m[i]) return Status::Reject("geofence", kBelow[i]);
+    if (hi[i] > fence.max_W_m[i]) return Status::Reject("geofence", kAbove[i]);
+  }
+  return Status::Ok();
+}
+
 Status FlightComputer::OnImu(const ImuMeasurement& imu) {
   const Status s = estimator_.OnImu(imu);
   if (!s) ++counters_.imu_rejected;

@@ -18,11 +18,28 @@ Status RequirePositive(double x, const char* field) {
   return Status::Ok();
 }
 
+// Finite, positive when the range is, and inside `limit` (mission_limits).
+Status RequireIn(double x, const MissionLimit& limit, const char* field) {
+  if (limit.min > 0.0)
+    if (Status st = RequirePositive(x, field); !st) return st;
+  if (!std::isfinite(x)) return Status::Reject(field, "not finite");
+  if (x < limit.min) return Status::Reject(field, limit.below);
+  if (x > limit.max) return Status::Reject(field, limit.above);
+  return Status::Ok();
+}
+
+template <typename Derived>
+Status RequireCoordinates(const Eigen::MatrixBase<Derived>& p, const char* field) {
+  SBLIMP_REQUIRE_FINITE(p, field);
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    if (Status st = RequireIn(p[i], mission_limits::kCoordinate_m, field); !st) return st;
+  return Status::Ok();
+}
+
 Status CheckYaw(const YawSpec& yaw, const char* mode_field, const char* yaw_field) {
   if (yaw.mode != YawMode::kFixed && yaw.mode != YawMode::kFaceVelocity)
     return Status::Reject(mode_field, "unknown yaw mode");
-  SBLIMP_REQUIRE_FINITE(yaw.yaw_rad, yaw_field);
-  return Status::Ok();
+  return RequireIn(yaw.yaw_rad, mission_limits::kAngle_rad, yaw_field);
 }
 
 Status CheckDirection(TurnDirection d, const char* field) {
@@ -124,18 +141,20 @@ void SampleFigureEight(const FigureEightSpec& f, double t_s, TrajectorySample* s
 // ---------------------------------------------------------------- Validate
 
 Status HoverSpec::Validate() const {
-  SBLIMP_REQUIRE_FINITE(p_W_m, "hover.p_W_m");
-  SBLIMP_REQUIRE_FINITE(yaw_rad, "hover.yaw_rad");
-  return Status::Ok();
+  if (Status st = RequireCoordinates(p_W_m, "hover.p_W_m"); !st) return st;
+  return RequireIn(yaw_rad, mission_limits::kAngle_rad, "hover.yaw_rad");
 }
 
 Status CircleSpec::Validate() const {
-  SBLIMP_REQUIRE_FINITE(center_W_m, "circle.center_W_m");
-  if (Status st = RequirePositive(radius_m, "circle.radius_m"); !st) return st;
-  if (Status st = RequirePositive(speed_mps, "circle.speed_mps"); !st) return st;
+  if (Status st = RequireCoordinates(center_W_m, "circle.center_W_m"); !st) return st;
+  if (Status st = RequireIn(radius_m, mission_limits::kRadius_m, "circle.radius_m"); !st) return st;
+  if (Status st = RequireIn(speed_mps, mission_limits::kSpeed_mps, "circle.speed_mps"); !st)
+    return st;
   if (plane != CirclePlane::kXY && plane != CirclePlane::kXZ && plane != CirclePlane::kYZ)
     return Status::Reject("circle.plane", "unknown plane");
-  SBLIMP_REQUIRE_FINITE(start_phase_rad, "circle.start_phase_rad");
+  if (Status st = RequireIn(start_phase_rad, mission_limits::kAngle_rad, "circle.start_phase_rad");
+      !st)
+    return st;
   if (Status st = CheckDirection(direction, "circle.direction"); !st) return st;
   if (Status st = CheckYaw(yaw, "circle.yaw.mode", "circle.yaw.yaw_rad"); !st) return st;
   if (yaw.mode == YawMode::kFaceVelocity && plane != CirclePlane::kXY)
@@ -144,14 +163,15 @@ Status CircleSpec::Validate() const {
 }
 
 Status HelixSpec::Validate() const {
-  SBLIMP_REQUIRE_FINITE(center_xy_W_m, "helix.center_xy_W_m");
-  if (Status st = RequirePositive(radius_m, "helix.radius_m"); !st) return st;
-  SBLIMP_REQUIRE_FINITE(z_start_m, "helix.z_start_m");
-  SBLIMP_REQUIRE_FINITE(z_end_m, "helix.z_end_m");
-  if (Status st = RequirePositive(speed_start_mps, "helix.speed_start_mps"); !st) return st;
-  if (Status st = RequirePositive(speed_end_mps, "helix.speed_end_mps"); !st) return st;
-  if (Status st = RequirePositive(duration_s, "helix.duration_s"); !st) return st;
-  SBLIMP_REQUIRE_FINITE(start_phase_rad, "helix.start_phase_rad");
+  using namespace mission_limits;
+  if (Status st = RequireCoordinates(center_xy_W_m, "helix.center_xy_W_m"); !st) return st;
+  if (Status st = RequireIn(radius_m, kRadius_m, "helix.radius_m"); !st) return st;
+  if (Status st = RequireIn(z_start_m, kHeight_m, "helix.z_start_m"); !st) return st;
+  if (Status st = RequireIn(z_end_m, kHeight_m, "helix.z_end_m"); !st) return st;
+  if (Status st = RequireIn(speed_start_mps, kSpeed_mps, "helix.speed_start_mps"); !st) return st;
+  if (Status st = RequireIn(speed_end_mps, kSpeed_mps, "helix.speed_end_mps"); !st) return st;
+  if (Status st = RequireIn(duration_s, kDuration_s, "helix.duration_s"); !st) return st;
+  if (Status st = RequireIn(start_phase_rad, kAngle_rad, "helix.start_phase_rad"); !st) return st;
   if (Status st = CheckDirection(direction, "helix.direction"); !st) return st;
   if (Status st = CheckYaw(yaw, "helix.yaw.mode", "helix.yaw.yaw_rad"); !st) return st;
   // Finite inputs can still overflow the derived rates (e.g. 1e308 / 1e-308).
@@ -163,10 +183,17 @@ Status HelixSpec::Validate() const {
 }
 
 Status FigureEightSpec::Validate() const {
-  SBLIMP_REQUIRE_FINITE(center_W_m, "figure_eight.center_W_m");
-  if (Status st = RequirePositive(half_width_m, "figure_eight.half_width_m"); !st) return st;
-  if (Status st = RequirePositive(half_height_m, "figure_eight.half_height_m"); !st) return st;
-  if (Status st = RequirePositive(period_s, "figure_eight.period_s"); !st) return st;
+  using namespace mission_limits;
+  if (Status st = RequireCoordinates(center_W_m, "figure_eight.center_W_m"); !st) return st;
+  if (Status st = RequireIn(half_width_m, kRadius_m, "figure_eight.half_width_m"); !st) return st;
+  if (Status st = RequireIn(half_height_m, kRadius_m, "figure_eight.half_height_m"); !st)
+    return st;
+  if (Status st = RequireIn(period_s, kDuration_s, "figure_eight.period_s"); !st) return st;
+  // Its fastest point, the crossing: |v| = w sqrt(a^2 + 4 b^2), w = 2 pi / period.
+  const double peak_mps =
+      2.0 * kPi / period_s * std::hypot(half_width_m, 2.0 * half_height_m);
+  if (!(peak_mps <= kSpeed_mps.max))
+    return Status::Reject("figure_eight.period_s", "too short: faster than 5 m/s");
   if (Status st = CheckYaw(yaw, "figure_eight.yaw.mode", "figure_eight.yaw.yaw_rad"); !st)
     return st;
   return Status::Ok();
@@ -174,17 +201,24 @@ Status FigureEightSpec::Validate() const {
 
 Status WaypointsSpec::Validate() const {
   if (points_W_m.empty()) return Status::Reject("waypoints.points_W_m", "fewer than 1 point");
-  for (const Eigen::Vector3d& p : points_W_m) SBLIMP_REQUIRE_FINITE(p, "waypoints.points_W_m");
+  if (points_W_m.size() > kMaxWaypoints)
+    return Status::Reject("waypoints.points_W_m", "more than 1000 points");
+  for (const Eigen::Vector3d& p : points_W_m)
+    if (Status st = RequireCoordinates(p, "waypoints.points_W_m"); !st) return st;
   for (std::size_t i = 1; i < points_W_m.size(); ++i) {
     if (!((points_W_m[i] - points_W_m[i - 1]).norm() >= kMinWaypointSpacing_m))
       return Status::Reject("waypoints.points_W_m", "consecutive duplicate points");
   }
-  if (Status st = RequirePositive(cruise_speed_mps, "waypoints.cruise_speed_mps"); !st) return st;
+  if (Status st = RequireIn(cruise_speed_mps, mission_limits::kSpeed_mps, "waypoints.cruise_speed_mps");
+      !st)
+    return st;
   if (Status st = CheckYaw(yaw, "waypoints.yaw.mode", "waypoints.yaw.yaw_rad"); !st) return st;
   if (!segment_yaw_rad.empty()) {
     if (segment_yaw_rad.size() + 1 != points_W_m.size())
       return Status::Reject("waypoints.segment_yaw_rad", "not one per segment");
-    for (double y : segment_yaw_rad) SBLIMP_REQUIRE_FINITE(y, "waypoints.segment_yaw_rad");
+    for (double y : segment_yaw_rad)
+      if (Status st = RequireIn(y, mission_limits::kAngle_rad, "waypoints.segment_yaw_rad"); !st)
+        return st;
     if (yaw.mode != YawMode::kFixed)
       return Status::Reject("waypoints.segment_yaw_rad", "needs yaw.mode fixed");
   }
@@ -193,6 +227,39 @@ Status WaypointsSpec::Validate() const {
 
 Status Validate(const TrajectorySpec& spec) {
   return std::visit([](const auto& s) { return s.Validate(); }, spec);
+}
+
+void PathBounds(const TrajectorySpec& spec, Eigen::Vector3d* min_W_m, Eigen::Vector3d* max_W_m) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  auto box = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& half) {
+    lo = c - half;
+    hi = c + half;
+  };
+  if (const auto* h = std::get_if<HoverSpec>(&spec)) {
+    box(h->p_W_m, Eigen::Vector3d::Zero());
+  } else if (const auto* c = std::get_if<CircleSpec>(&spec)) {
+    const double r = c->radius_m;
+    const Eigen::Vector3d half = c->plane == CirclePlane::kXY   ? Eigen::Vector3d(r, r, 0)
+                                 : c->plane == CirclePlane::kXZ ? Eigen::Vector3d(r, 0, r)
+                                                                : Eigen::Vector3d(0, r, r);
+    box(c->center_W_m, half);
+  } else if (const auto* x = std::get_if<HelixSpec>(&spec)) {
+    box(Eigen::Vector3d(x->center_xy_W_m.x(), x->center_xy_W_m.y(), 0.0),
+        Eigen::Vector3d(x->radius_m, x->radius_m, 0.0));
+    lo.z() = std::min(x->z_start_m, x->z_end_m);
+    hi.z() = std::max(x->z_start_m, x->z_end_m);
+  } else if (const auto* f = std::get_if<FigureEightSpec>(&spec)) {
+    box(f->center_W_m, Eigen::Vector3d(f->half_width_m, f->half_height_m, 0.0));
+  } else if (const auto* w = std::get_if<WaypointsSpec>(&spec)) {
+    // Straight segments: the points' box holds every segment.
+    if (!w->points_W_m.empty()) lo = hi = w->points_W_m.front();
+    for (const Eigen::Vector3d& p : w->points_W_m) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  *min_W_m = lo;
+  *max_W_m = hi;
 }
 
 // -------------------------------------------------------------- Trajectory

@@ -3,6 +3,8 @@
 // and every rejected input).
 #include "sblimp/core/trajectory.h"
 
+#include "sblimp/core/flight_computer.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -787,16 +789,106 @@ TEST(TrajectorySample, AnEmptyTrajectoryRefusesToSample) {
   EXPECT_FALSE(empty.end_time_s().has_value());
 }
 
-TEST(TrajectorySample, AnOverflowingResultIsRejectedNotPassedOn) {
+TEST(TrajectorySample, ASpecThatCouldOverflowIsRefusedByTheMissionTable) {
+  // Finite and positive, but v t / R would overflow: the table refuses it
+  // before a trajectory exists (Sample's own check stays as a backstop).
   CircleSpec c;
-  c.radius_m = 1e-300;  // finite and positive, but v t / R overflows
+  c.radius_m = 1e-300;
   c.speed_mps = 1e300;
-  const Trajectory traj = Make(c);
-  TrajectorySample s;
-  const Status st = traj.Sample(1.0, &s);
-  EXPECT_FALSE(st.ok());
-  EXPECT_STREQ(st.field(), "sample");
-  EXPECT_STREQ(st.reason(), "not finite");
+  Trajectory traj;
+  const Status st = Trajectory::Create(c, &traj);
+  EXPECT_STREQ(st.field(), "circle.radius_m");
+  EXPECT_STREQ(st.reason(), "below 0.001 m");
+}
+
+// The live mission: radius 1e9, speed 1e300, centre 1e300.
+TEST(MissionLimits, EveryKindIsHeldToTheTable) {
+  struct Row {
+    TrajectorySpec spec;
+    const char* field;
+    const char* reason;
+  };
+  CircleSpec huge_radius;
+  huge_radius.radius_m = 1e9;
+  CircleSpec fast;
+  fast.speed_mps = 1e300;
+  CircleSpec far;
+  far.center_W_m.x() = 1e300;
+  HoverSpec far_hover;
+  far_hover.p_W_m.z() = 2e4;
+  HoverSpec spun;
+  spun.yaw_rad = 100.0;
+  HelixSpec tall;
+  tall.z_end_m = 1e3;
+  HelixSpec long_helix;
+  long_helix.duration_s = 1e7;
+  FigureEightSpec quick;
+  quick.period_s = 1.0;  // 1 m half width in 1 s: 8.9 m/s at the crossing
+  WaypointsSpec cruise;
+  cruise.points_W_m = {Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0)};
+  cruise.cruise_speed_mps = 6.0;
+  WaypointsSpec many;
+  for (std::size_t i = 0; i <= kMaxWaypoints; ++i)
+    many.points_W_m.push_back(Eigen::Vector3d(0.001 * static_cast<double>(i), 0, 0));
+  const Row rows[] = {
+      {huge_radius, "circle.radius_m", "above 100 m"},
+      {fast, "circle.speed_mps", "above 5 m/s"},
+      {far, "circle.center_W_m", "above 10 km"},
+      {far_hover, "hover.p_W_m", "above 10 km"},
+      {spun, "hover.yaw_rad", "above 360 deg"},
+      {tall, "helix.z_end_m", "above 100 m"},
+      {long_helix, "helix.duration_s", "above 1e6 s"},
+      {quick, "figure_eight.period_s", "too short: faster than 5 m/s"},
+      {cruise, "waypoints.cruise_speed_mps", "above 5 m/s"},
+      {many, "waypoints.points_W_m", "more than 1000 points"},
+  };
+  for (const Row& row : rows) {
+    const Status st = Validate(row.spec);
+    EXPECT_STREQ(st.field(), row.field);
+    EXPECT_STREQ(st.reason(), row.reason);
+  }
+  // The table's edges are inside.
+  CircleSpec edge;
+  edge.radius_m = mission_limits::kRadius_m.max;
+  edge.speed_mps = mission_limits::kSpeed_mps.max;
+  EXPECT_TRUE(Validate(edge));
+}
+
+TEST(MissionLimits, PathBoundsHoldEveryPointOfThePath) {
+  const TrajectorySpec specs[] = {XyCircle(), HelixSpec{}, FigureEightSpec{}};
+  for (const TrajectorySpec& spec : specs) {
+    Eigen::Vector3d lo, hi;
+    PathBounds(spec, &lo, &hi);
+    const Trajectory traj = Make(spec);
+    Eigen::Vector3d seen_lo = Eigen::Vector3d::Constant(1e9), seen_hi = -seen_lo;
+    for (double t = 0.0; t < 600.0; t += 0.05) {
+      TrajectorySample s;
+      ASSERT_TRUE(traj.Sample(t, &s));
+      EXPECT_TRUE((s.p_W_m.array() >= lo.array() - 1e-9).all()) << t;
+      EXPECT_TRUE((s.p_W_m.array() <= hi.array() + 1e-9).all()) << t;
+      seen_lo = seen_lo.cwiseMin(s.p_W_m);
+      seen_hi = seen_hi.cwiseMax(s.p_W_m);
+    }
+    // And the box is tight: the path reaches within 1 cm of every side.
+    EXPECT_LT((seen_lo - lo).cwiseAbs().maxCoeff(), 0.01);
+    EXPECT_LT((seen_hi - hi).cwiseAbs().maxCoeff(), 0.01);
+  }
+}
+
+TEST(MissionLimits, AMissionLeavingTheGeofenceIsRefused) {
+  GeofenceParams fence;  // [-5, 5] x [-5, 5] x [0, 3]
+  CircleSpec c;
+  c.center_W_m = Eigen::Vector3d(0, 0, 1);
+  c.radius_m = 4.9;
+  EXPECT_TRUE(CheckInsideGeofence(c, fence));
+  c.radius_m = 5.1;
+  EXPECT_STREQ(CheckInsideGeofence(c, fence).reason(), "path leaves the geofence (below min x)");
+  HoverSpec h;
+  h.p_W_m = Eigen::Vector3d(0, 0, 3.5);
+  EXPECT_STREQ(CheckInsideGeofence(h, fence).reason(), "path leaves the geofence (above max z)");
+  EXPECT_STREQ(CheckInsideGeofence(h, fence).field(), "geofence");
+  fence.enabled = false;
+  EXPECT_TRUE(CheckInsideGeofence(h, fence));
 }
 
 }  // namespace

@@ -24,10 +24,10 @@ using testing::WaitUntil;
   sblimp_Tick, sblimp_MocapPose, sblimp_Imu, sblimp_Battery, sblimp_RotorCommand,              \
       sblimp_VelocitySetpoint, sblimp_FullStateSetpoint, sblimp_Mission, sblimp_EmergencyStop, \
       sblimp_StateEstimate, sblimp_OnboardEstimate, sblimp_VehicleStatus, sblimp_LinkStatus,   \
-      sblimp_GroundTruth, sblimp_ContactEvent, sblimp_SimStatus
+      sblimp_GroundTruth, sblimp_ContactEvent, sblimp_SimStatus, sblimp_CommandAck
 
 using AllTopicTypes = std::tuple<SBLIMP_ALL_TOPIC_TYPES>;
-static_assert(std::tuple_size_v<AllTopicTypes> == 16, "one round trip per topic type");
+static_assert(std::tuple_size_v<AllTopicTypes> == 17, "one round trip per topic type");
 
 // Position of T in AllTopicTypes: the test case's domain offset.
 template <typename T, typename Tuple>
@@ -156,6 +156,14 @@ void Fill(sblimp_EmergencyStop& s, Filler& f) {
   f.fill(s.issuer);
   f.fill(s.reason);
 }
+void Fill(sblimp_CommandAck& s, Filler& f) {
+  s.kind = sblimp_COMMAND_KIND_EMERGENCY_STOP;
+  s.command_id = f.u32();
+  s.command_stamp_ns = f.i64();
+  s.applied = true;
+  f.fill(s.field);
+  f.fill(s.reason);
+}
 void Fill(sblimp_StateEstimate& s, Filler& f) {
   s.tick = f.u64();
   f.fill(s.p_WB);
@@ -187,6 +195,11 @@ void Fill(sblimp_VehicleStatus& s, Filler& f) {
   r.wrong_tick = f.u32();
   r.sequence_gap = f.u32();
   r.tracking_invalid = f.u32();
+  r.foreign_writer = f.u32();
+  r.out_of_window = f.u32();
+  r.out_of_order = f.u32();
+  r.duplicate = f.u32();
+  r.missions_rejected = f.u32();
   for (bool& rotor : s.saturation.rotor) rotor = true;
   s.saturation.yaw_reduced = true;
   s.saturation.horizontal_force_reduced = true;

@@ -295,6 +295,7 @@ const std::map<std::string, EchoFn>& EchoTopics() {
       {"status", &Echo<sblimp_VehicleStatus>},
       {"estop", &Echo<sblimp_EmergencyStop>},
       {"sim", &Echo<sblimp_SimStatus>},
+      {"ack", &Echo<sblimp_CommandAck>},
   };
   return topics;
 }

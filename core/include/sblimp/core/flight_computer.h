@@ -59,6 +59,11 @@ struct GeofenceParams {
   double lookahead_s = 1.0;
 };
 
+/// Refuses a mission whose path (PathBounds) leaves the fence box: the
+/// field is "geofence", the reason names the side. A disabled fence refuses
+/// nothing. `spec` must be valid.
+Status CheckInsideGeofence(const TrajectorySpec& spec, const GeofenceParams& fence);
+
 struct FlightComputerParams {
   VehicleParams believed;   ///< what the agent believes about its vehicle
   EstimatorParams estimator;

@@ -53,6 +53,7 @@
 /// When a finite trajectory ends, the yaw holds its final value.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <variant>
@@ -164,14 +165,47 @@ struct WaypointsSpec {
   Status Validate() const;
 };
 
+/// The most points a waypoints mission may have (the Mission topic carries 64).
+inline constexpr std::size_t kMaxWaypoints = 1000;
 /// Consecutive waypoints closer than this are duplicates [m].
 inline constexpr double kMinWaypointSpacing_m = 1e-9;
+
+/// One range of the mission table below, with the reasons a refusal gives
+/// (string literals: a Status carries them without allocating).
+struct MissionLimit {
+  double min;
+  double max;
+  const char* below;  ///< reason for a value below min
+  const char* above;  ///< reason for a value above max
+};
+
+/// The ranges every mission is held to, wherever it comes from: the swarm
+/// file (config's loader reads each number against them, so its error names
+/// the line) and a live Mission (each spec's Validate, which FromMission and
+/// Trajectory::Create call). A blimp flies about 0.1 m/s in a room a few
+/// metres wide; beyond these it could not fly the mission anywhere.
+namespace mission_limits {
+inline constexpr MissionLimit kRadius_m{1e-3, 100.0, "below 0.001 m", "above 100 m"};
+inline constexpr MissionLimit kSpeed_mps{1e-4, 5.0, "below 0.0001 m/s", "above 5 m/s"};
+inline constexpr MissionLimit kDuration_s{1e-3, 1e6, "below 0.001 s", "above 1e6 s"};
+/// Any coordinate of a point in W (centres, waypoints, heights).
+inline constexpr MissionLimit kCoordinate_m{-1e4, 1e4, "below -10 km", "above 10 km"};
+inline constexpr MissionLimit kHeight_m{-100.0, 100.0, "below -100 m", "above 100 m"};
+/// Yaw and start phases: one turn either way (the file's +-360 deg).
+inline constexpr MissionLimit kAngle_rad{-6.283185307179587, 6.283185307179587,
+                                         "below -360 deg", "above 360 deg"};
+}  // namespace mission_limits
+
 
 using TrajectorySpec =
     std::variant<HoverSpec, CircleSpec, HelixSpec, FigureEightSpec, WaypointsSpec>;
 
 /// Validates whichever spec the variant holds.
 Status Validate(const TrajectorySpec& spec);
+
+/// The axis-aligned box the path of `spec` stays in [m] (the reference
+/// never leaves it, whatever t). Valid specs only.
+void PathBounds(const TrajectorySpec& spec, Eigen::Vector3d* min_W_m, Eigen::Vector3d* max_W_m);
 
 /// An immutable, validated trajectory. Default-constructed, it holds nothing
 /// and every Sample is rejected.

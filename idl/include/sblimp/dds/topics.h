@@ -44,6 +44,7 @@ SBLIMP_DDS_TOPIC(Mission, kLatched);
 SBLIMP_DDS_TOPIC(VehicleStatus, kLatched);
 SBLIMP_DDS_TOPIC(EmergencyStop, kLatched);
 SBLIMP_DDS_TOPIC(SimStatus, kLatched);
+SBLIMP_DDS_TOPIC(CommandAck, kLatched);
 
 #undef SBLIMP_DDS_TOPIC
 

@@ -3,7 +3,7 @@
 /// sblimp-record's engine: every topic of a domain, every partition ("*"),
 /// into one SQLite file.
 ///
-/// Inputs: samples of all 16 topic types, read with RecorderQos (the
+/// Inputs: samples of every topic type (ForEachTopicType), read with RecorderQos (the
 /// writers' reliability and durability for `mode`, keep all), so a
 /// reliable writer keeps its samples until the recorder has them and a
 /// latched one hands over its current value.

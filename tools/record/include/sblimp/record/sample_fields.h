@@ -164,6 +164,16 @@ void VisitBody(const sblimp_EmergencyStop& s, V& v) {
 }
 
 template <typename V>
+void VisitBody(const sblimp_CommandAck& s, V& v) {
+  detail::Enum(v, "kind", s.kind);
+  v.value("command_id", s.command_id);
+  v.value("command_stamp_ns", s.command_stamp_ns);
+  v.value("applied", s.applied);
+  v.value("field", static_cast<const char*>(s.field));
+  v.value("reason", static_cast<const char*>(s.reason));
+}
+
+template <typename V>
 void VisitBody(const sblimp_StateEstimate& s, V& v) {
   v.value("tick", s.tick);
   detail::Vec3(v, "p_WB", s.p_WB);
@@ -200,6 +210,11 @@ void VisitBody(const sblimp_VehicleStatus& s, V& v) {
   v.value("wrong_tick", r.wrong_tick);
   v.value("sequence_gap", r.sequence_gap);
   v.value("tracking_invalid", r.tracking_invalid);
+  v.value("foreign_writer", r.foreign_writer);
+  v.value("out_of_window", r.out_of_window);
+  v.value("out_of_order", r.out_of_order);
+  v.value("duplicate", r.duplicate);
+  v.value("missions_rejected", r.missions_rejected);
   v.end_struct();
   v.begin_struct("saturation");
   detail::Array(v, "rotor", s.saturation.rotor);
@@ -279,6 +294,7 @@ void ForEachTopicType(F&& f) {
   f(Tag<sblimp_VehicleStatus>{});
   f(Tag<sblimp_EmergencyStop>{});
   f(Tag<sblimp_SimStatus>{});
+  f(Tag<sblimp_CommandAck>{});
 }
 
 /// The table of T in a recording: its topic name without "sblimp_"
