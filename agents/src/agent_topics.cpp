@@ -69,12 +69,21 @@ core::Status FromImu(const sblimp_Imu& in, std::uint16_t vehicle_id, core::ImuMe
   return core::Status::Ok();
 }
 
+void AddSaturating(std::uint32_t* counter, std::uint64_t n) {
+  const std::uint64_t sum = static_cast<std::uint64_t>(*counter) + n;
+  *counter = sum < n || sum > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(sum);
+}
+
 void Count(Rejection why, sblimp_RejectionCounters* c) {
   switch (why) {
-    case Rejection::kNonFinite: ++c->non_finite_input; break;
-    case Rejection::kUnknownVehicle: ++c->unknown_vehicle; break;
-    case Rejection::kTrackingInvalid: ++c->tracking_invalid; break;
-    case Rejection::kOutOfRange: ++c->out_of_range; break;
+    case Rejection::kNonFinite: return AddSaturating(&c->non_finite_input, 1);
+    case Rejection::kUnknownVehicle: return AddSaturating(&c->unknown_vehicle, 1);
+    case Rejection::kTrackingInvalid: return AddSaturating(&c->tracking_invalid, 1);
+    case Rejection::kOutOfRange: return AddSaturating(&c->out_of_range, 1);
+    case Rejection::kForeignWriter: return AddSaturating(&c->foreign_writer, 1);
+    case Rejection::kOutOfWindow: return AddSaturating(&c->out_of_window, 1);
+    case Rejection::kOutOfOrder: return AddSaturating(&c->out_of_order, 1);
+    case Rejection::kDuplicate: return AddSaturating(&c->duplicate, 1);
   }
 }
 

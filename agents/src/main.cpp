@@ -4,8 +4,9 @@
 //                [--mode lockstep|realtime] [--domain D]
 //
 // Exit codes: 0 stopped (SIGINT/SIGTERM, or --idle-exit), 1 runtime
-// failure, 2 bad arguments, a bad swarm file, an unknown vehicle, or ticks
-// from two worlds (one world per domain).
+// failure, 2 bad arguments, a bad swarm file or an unknown vehicle. Ticks
+// from a writer that is not the agent's world are refused and counted
+// (VehicleStatus.rejections.foreign_writer), never fatal.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 

@@ -1,58 +1,72 @@
 #pragma once
 // The one world an agent flies with: the writer of the first tick it heard
-// (a world writes each vehicle's ticks through one writer). A tick from
-// another writer while that one is still matched is a second world on the
-// domain (two runs mixed): it is never served, and the agent's main loop
-// refuses to go on (dds::DomainConflict). A writer that is gone (its
-// world ended, e.g. sblimp-mocap restarted) hands over to the next one.
+// from a participant that hears the agent's answers (the lockstep
+// handshake: the world reads this agent's RotorCommand; a stray publisher
+// of ticks does not). A world writes each vehicle's ticks through one
+// writer, so every later tick must come from that writer. A tick from any
+// other writer while the world is still matched (a stray or hostile
+// publisher, or a second run on the domain) is refused and counted, never
+// served and never fatal: the agent flies on with its world. A world that
+// is gone (it ended, e.g. sblimp-mocap restarted) hands over to the next
+// one that handshakes.
 // Accept runs on Cyclone's receive thread, the rest on the main thread.
 
 #include <atomic>
 #include <cstdint>
-#include <string>
 
-#include "sblimp/dds/domain_claim.h"
 #include "sblimp/dds/reader.h"
 
 namespace sblimp::agents {
 
 class WorldLock {
  public:
+  enum class Verdict : std::uint8_t {
+    kWorld,     // from the world this agent flies with
+    kNewWorld,  // from a new world, which took over (the old one is gone): reset its clock
+    kForeign,   // from another writer: refuse and count
+  };
+
   /// The reader the ticks come through, to tell a gone writer from a live one.
   void Watch(dds_entity_t tick_reader) noexcept { reader_.store(tick_reader); }
 
-  /// True when `writer` (a tick's publication_handle) is the world this
-  /// agent flies with; the first writer heard becomes it.
-  bool Accept(dds_instance_handle_t writer) noexcept {
-    dds_instance_handle_t world = 0;
-    if (world_.compare_exchange_strong(world, writer) || world == writer) return true;
-    dds_guid_t participant{};
+  /// Judges a tick from `writer` (its publication_handle). `hears_answers`
+  /// (a participant's GUID -> bool) is the handshake; it is asked only about
+  /// writers that are not the world yet.
+  template <typename HearsAnswers>
+  Verdict Accept(dds_instance_handle_t writer, HearsAnswers&& hears_answers) noexcept {
+    dds_instance_handle_t world = world_.load();
+    if (world != 0 && world == writer) return Verdict::kWorld;
     const dds_entity_t reader = reader_.load();
-    if (reader > 0 && !dds::MatchedWriterParticipant(reader, world, &participant) &&
-        world_.compare_exchange_strong(world, writer)) {
-      changes_.fetch_add(1);
-      return true;
+    dds_guid_t participant{};
+    if (reader <= 0 || !dds::MatchedWriterParticipant(reader, writer, &participant) ||
+        !hears_answers(participant))
+      return Foreign(writer);
+    if (world != 0) {
+      dds_guid_t old{};
+      if (dds::MatchedWriterParticipant(reader, world, &old)) return Foreign(writer);
     }
-    dds_instance_handle_t none = 0;
-    second_.compare_exchange_strong(none, writer);
-    return false;
-  }
-  /// True once per hand-over to a new world since the last call.
-  bool TakeChange() noexcept { return changes_.exchange(0) > 0; }
-  /// Throws dds::DomainConflict once a second world's tick came.
-  void Check(std::uint16_t vehicle_id, int domain) const {
-    if (second_.load() == 0) return;
-    throw dds::DomainConflict(
-        "vehicle " + std::to_string(vehicle_id) + ": ticks from two worlds at once on DDS domain " +
-        std::to_string(domain) +
-        " (two runs on one domain); flying on a mix of them is refused: give each run a domain "
-        "of its own with --domain N (0..232) or $SBLIMP_DOMAIN");
+    if (!world_.compare_exchange_strong(world, writer)) return Foreign(writer);
+    if (world == 0) return Verdict::kWorld;
+    changes_.fetch_add(1);
+    return Verdict::kNewWorld;
   }
 
+  /// True once per hand-over to a new world since the last call.
+  bool TakeChange() noexcept { return changes_.exchange(0) > 0; }
+  /// A writer refused since the last call (0: none), to name it in the log
+  /// once: the newest one.
+  dds_instance_handle_t TakeForeign() noexcept { return foreign_.exchange(0); }
+
  private:
+  Verdict Foreign(dds_instance_handle_t writer) noexcept {
+    if (last_foreign_.exchange(writer) != writer) foreign_.store(writer);
+    return Verdict::kForeign;
+  }
+
   std::atomic<dds_entity_t> reader_{0};
   std::atomic<dds_instance_handle_t> world_{0};
-  std::atomic<dds_instance_handle_t> second_{0};
+  std::atomic<dds_instance_handle_t> foreign_{0};       // for the log, taken by the main loop
+  std::atomic<dds_instance_handle_t> last_foreign_{0};  // logged once per writer in a row
   std::atomic<int> changes_{0};
 };
 

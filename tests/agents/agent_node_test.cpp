@@ -3,8 +3,8 @@
 // the participant whose SensorTick it hears (the world), so its first
 // answer is not written before the world can receive it. A recorder's
 // RotorCommand reader does not count. An agent that hears ticks from two
-// worlds at once serves only the first and refuses to go on; a world that
-// is gone hands over to the next.
+// worlds at once serves only the first and counts the other's as foreign;
+// a world that is gone hands over to the next.
 
 #include <gtest/gtest.h>
 
@@ -108,7 +108,7 @@ struct FakeWorld {
   dds::Reader<sblimp_RotorCommand> commands;
 };
 
-TEST(AgentStart, TicksFromASecondWorldAreRefused) {
+TEST(AgentStart, TicksFromASecondWorldAreRefusedAndCountedWhileTheFirstFliesOn) {
   AgentOptions options =
       AgentOptionsFromFiles(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml", 1);
   options.mode = dds::RunMode::kLockstep;
@@ -122,33 +122,31 @@ TEST(AgentStart, TicksFromASecondWorldAreRefused) {
            first.commands.matched_writers() == 1 && second.commands.matched_writers() == 1;
   }));
   std::atomic<bool> stop{false}, ended{false};
-  std::string refusal;
+  AgentRunSummary summary;
   std::thread run([&] {
-    try {
-      (void)agent.Run(stop);
-    } catch (const dds::DomainConflict& e) {
-      refusal = e.what();
-    }
+    summary = agent.Run(stop);
     ended = true;
   });
   dds::SampleBuffer<sblimp_RotorCommand> answers(16);
-  auto answered = [&](std::uint64_t k) {
+  auto answered = [&](dds::Reader<sblimp_RotorCommand>& commands, std::uint64_t k) {
     bool seen = false;
-    while (first.commands.take(answers) > 0)
+    while (commands.take(answers) > 0)
       for (const sblimp_RotorCommand& c : answers) seen = seen || c.tick == k;
     return seen;
   };
   first.Tick(id, 0);
-  EXPECT_TRUE(WaitUntil([&] { return answered(0); })) << "the first world's tick not served";
+  EXPECT_TRUE(WaitUntil([&] { return answered(first.commands, 0); }))
+      << "the first world's tick not served";
   second.Tick(id, 7);
-  EXPECT_TRUE(WaitUntil([&] { return ended.load(); })) << "the agent flew on with two worlds";
+  first.Tick(id, 1);
+  EXPECT_TRUE(WaitUntil([&] { return answered(first.commands, 1); }))
+      << "the first world stopped being served after a second world's tick";
+  EXPECT_FALSE(ended.load()) << "a second world's tick took the agent down";
   stop = true;
   run.join();
-  EXPECT_NE(refusal.find("ticks from two worlds at once on DDS domain " + std::to_string(domain)),
-            std::string::npos)
-      << refusal;
-  EXPECT_NE(refusal.find("--domain N"), std::string::npos) << refusal;
-  EXPECT_FALSE(answered(7)) << "a second world's tick was served";
+  EXPECT_EQ(summary.rejections.foreign_writer, 1u);
+  EXPECT_EQ(summary.ticks, 2u);
+  EXPECT_FALSE(answered(second.commands, 7)) << "a second world's tick was served";
 }
 
 TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
@@ -165,10 +163,7 @@ TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
   }));
   std::atomic<bool> stop{false}, ended{false};
   std::thread run([&] {
-    try {
-      (void)agent.Run(stop);
-    } catch (const dds::DomainConflict&) {
-    }
+    (void)agent.Run(stop);
     ended = true;
   });
   dds::SampleBuffer<sblimp_RotorCommand> answers(16);

@@ -5,7 +5,7 @@
 ///
 /// Reads, in its vehicle's partition "v<id>": SensorTick (lockstep) or
 /// Tick, MocapPose and Imu (real time), and Mission; in "swarm":
-/// EmergencyStop. Writes, in "v<id>": RotorCommand (the answer to each
+/// EmergencyStop and SimStatus. Writes, in "v<id>": CommandAck, RotorCommand (the answer to each
 /// tick; none for a vehicle behind the bridge), VelocitySetpoint and
 /// FullStateSetpoint (what hardware with the SBlimp controller on board
 /// takes, and the reference a recorder scores against), StateEstimate and
@@ -22,9 +22,8 @@
 ///   real time (sblimp-sim in real time, or sblimp-mocap's Tick for a real
 ///   vehicle): samples are fed as they arrive and every Tick is computed
 ///   at once from what is there.
-/// Missions: the swarm file's mission starts at t = 0; a live Mission with
-/// a mission_id above the current one replaces it from the tick it is
-/// applied at. Land descends at 0.1 m/s to the fence floor above (x, y)
+/// Missions: the swarm file's mission starts at t = 0; a live Mission
+/// replaces it from the tick it is applied at. Land descends at 0.1 m/s to the fence floor above (x, y)
 /// and then stops the motors; stop holds where the blimp is for 2 s, then
 /// stops them. A mission after an e-stop was released resets the
 /// supervisor and flies.
@@ -32,9 +31,22 @@
 /// thread); a tick is computed and answered right there, with no hand-off
 /// to another thread. The main loop (20 ms) takes missions and e-stops.
 /// One mutex guards the flight computer and the bookkeeping.
-/// Rejections at the seam (wrong vehicle, non-finite, untracked pose,
-/// gaps, stale missions) are counted in VehicleStatus.rejections, never
-/// fatal. Neither the flight computer nor this shell allocates per tick.
+/// Time and order come from the world only: ticks are taken from the one
+/// writer whose participant hears this agent's answers (WorldLock; a tick
+/// from any other writer is refused and counted as foreign_writer), and
+/// pass core::InputClock's gate (in order, and in lockstep consistent with
+/// their index; in real time not ahead of the agent's estimate of world
+/// time, which SimStatus's real_time_factor advances). Samples are judged
+/// per writer (core::WriterSequences: duplicates and reversals refused,
+/// gaps counted) and must be stamped within one control period of the
+/// clock. A refused tick or sample changes nothing; the next good one flies.
+/// Live missions must be in core's mission table, inside the geofence and
+/// above their own sender's last mission_id; every one addressed to this
+/// vehicle is answered on CommandAck (applied, or refused and why), as is
+/// every e-stop.
+/// Rejections at the seam are counted in VehicleStatus.rejections (and the
+/// run summary), never fatal. Neither the flight computer nor this shell
+/// allocates per tick.
 
 #include <atomic>
 #include <chrono>
@@ -79,6 +91,7 @@ struct AgentRunSummary {
   std::int64_t rejected_samples = 0;
   std::int64_t missions_applied = 0;
   std::int64_t missions_rejected = 0;
+  sblimp_RejectionCounters rejections{};  ///< VehicleStatus's counters at the end
   std::string final_state;  ///< supervisor state at the end
   std::string Text(std::uint16_t vehicle_id) const;
 };

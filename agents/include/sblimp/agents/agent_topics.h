@@ -16,7 +16,16 @@
 namespace sblimp::agents {
 
 /// Which RejectionCounters field a seam rejection counts in.
-enum class Rejection { kNonFinite, kUnknownVehicle, kTrackingInvalid, kOutOfRange };
+enum class Rejection {
+  kNonFinite,
+  kUnknownVehicle,
+  kTrackingInvalid,
+  kOutOfRange,
+  kForeignWriter,  ///< a tick from a writer that is not this agent's world
+  kOutOfWindow,    ///< stamped outside the agent's clock +- its window
+  kOutOfOrder,     ///< older than its writer's last
+  kDuplicate,      ///< its writer's last again
+};
 
 core::Status FromMocapPose(const sblimp_MocapPose& in, std::uint16_t vehicle_id,
                            core::PoseMeasurement* out, Rejection* why);
@@ -25,6 +34,8 @@ core::Status FromImu(const sblimp_Imu& in, std::uint16_t vehicle_id, core::ImuMe
 
 /// Adds one rejection to the counters.
 void Count(Rejection why, sblimp_RejectionCounters* counters);
+/// counter += n, saturating at UINT32_MAX instead of wrapping.
+void AddSaturating(std::uint32_t* counter, std::uint64_t n);
 
 void ToRotorCommand(std::uint16_t vehicle_id, std::uint64_t tick, std::int64_t t_ns,
                     const core::FlightComputerOutput& in, sblimp_RotorCommand* out);
