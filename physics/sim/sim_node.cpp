@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -110,6 +112,11 @@ struct VehicleLink {
   // The rotor range a command must lie in (the true vehicle's, fixed).
   double u_min_N = 0, u_max_N = 0;
   dds_instance_handle_t status_writer = 0;  // the agent process announcing it
+  // Under Impl::answer_mutex: the agent's participant (from its status
+  // writer), and its RotorCommand writer once one was checked against it.
+  dds_guid_t agent_participant{};
+  bool agent_known = false;
+  dds_instance_handle_t command_writer = 0;
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
   physics::WatchdogStage watchdog = physics::WatchdogStage::kIdle;  // last seen
   VehicleRunSummary summary;
@@ -150,9 +157,10 @@ struct SimNode::Impl {
     }
     // Last: its callbacks use the vehicles.
     commands.emplace(all, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode), 64,
-                     [this](const sblimp_RotorCommand& c, const dds_sample_info_t&) {
-                       OnCommand(c, Clock::now());
+                     [this](const sblimp_RotorCommand& c, const dds_sample_info_t& info) {
+                       OnCommand(c, info.publication_handle, Clock::now());
                      });
+    command_reader.store(commands->handle());
   }
 
   void CheckTickCapacity(double mocap_hz, double imu_hz) const {
@@ -320,11 +328,30 @@ struct SimNode::Impl {
       // A new writer is a new agent process (e.g. restarted): after tick 0
       // in lockstep it joined late, whatever its ready flag said before.
       const dds_instance_handle_t writer = status_buffer.info(i).publication_handle;
+      // While its agent's writer lives, no other participant speaks for
+      // the vehicle (a stray or hostile status would unready it, or take
+      // over its commands); a restarted agent is heard once the old one is
+      // gone, from its next status.
+      dds_guid_t old_agent{};
+      if (v->status_writer != 0 && writer != v->status_writer &&
+          dds::MatchedWriterParticipant(statuses.handle(), v->status_writer, &old_agent)) {
+        ++v->summary.foreign_statuses;
+        continue;
+      }
       if (v->status_writer != 0 && writer != v->status_writer && sim.tick() > 0 &&
           options.mode == SimMode::kLockstep) {
         v->summary.late_join = true;
         spdlog::warn("vehicle {}: a new agent at tick {} (restarted?)", v->id, sim.tick());
         Event(v, "new agent");
+      }
+      if (writer != v->status_writer) {
+        // Its commands are taken from this participant only (Accept).
+        dds_guid_t participant{};
+        const bool known = dds::MatchedWriterParticipant(statuses.handle(), writer, &participant);
+        std::lock_guard<std::mutex> lock(answer_mutex);
+        v->agent_participant = participant;
+        v->agent_known = known;
+        v->command_writer = 0;
       }
       v->status_writer = writer;
       if (s.ready && !v->ready) {
@@ -365,14 +392,30 @@ struct SimNode::Impl {
   // On Cyclone's receive thread, as each command arrives: the answer is
   // taken, checked and timed where it lands, as ddsperf times its pongs,
   // and the main thread is woken once, by the tick's last answer.
-  void OnCommand(const sblimp_RotorCommand& c, Clock::time_point received) {
+  void OnCommand(const sblimp_RotorCommand& c, dds_instance_handle_t writer,
+                 Clock::time_point received) {
     // Notified after the lock is released, so the main thread does not
     // wake only to wait for the mutex.
-    if (Accept(c, received)) all_answered.notify_one();
+    if (Accept(c, writer, received)) all_answered.notify_one();
+  }
+
+  // True when `writer` belongs to the participant of v's agent. Checked
+  // once per writer (Cyclone's matched-publication lookup), then cached.
+  bool FromItsAgent(VehicleLink& v, dds_instance_handle_t writer) {
+    if (writer == v.command_writer && writer != 0) return true;
+    dds_guid_t participant{};
+    const dds_entity_t reader = command_reader.load();
+    if (!v.agent_known || reader <= 0 ||
+        !dds::MatchedWriterParticipant(reader, writer, &participant) ||
+        std::memcmp(&participant, &v.agent_participant, sizeof participant) != 0)
+      return false;
+    v.command_writer = writer;
+    return true;
   }
 
   // Checks and stores one command; true when it completed the open tick.
-  bool Accept(const sblimp_RotorCommand& c, Clock::time_point received) {
+  bool Accept(const sblimp_RotorCommand& c, dds_instance_handle_t writer,
+              Clock::time_point received) {
     const int i = sim.index_of(c.vehicle_id);  // the vehicle list is fixed: safe here
     std::lock_guard<std::mutex> lock(answer_mutex);
     if (i < 0) {
@@ -382,6 +425,10 @@ struct SimNode::Impl {
     VehicleLink& v = vehicles[static_cast<std::size_t>(i)];
     if (v.firmware) {  // flown by its on-board firmware, not by RotorCommand
       ++v.summary.rejected_commands;
+      return false;
+    }
+    if (!FromItsAgent(v, writer)) {  // a stray or hostile writer: never flown
+      ++v.summary.foreign_commands;
       return false;
     }
     Eigen::Vector4d thrust;
@@ -574,6 +621,7 @@ struct SimNode::Impl {
   std::int64_t start_ns = 0;  // sim time of the run's start, for events
   // Declared after everything its callback touches: destroyed first, and
   // its destruction waits for a running callback.
+  std::atomic<dds_entity_t> command_reader{0};  // commands' handle, for the receive thread
   std::optional<dds::ListenerReader<sblimp_RotorCommand>> commands;
 };
 
@@ -720,6 +768,8 @@ std::string SimRunSummary::Json() const {
       << ", \"commands\": " << v.commands << ", \"missed_ticks\": " << v.missed_ticks
       << ", \"late_commands\": " << v.late_commands
       << ", \"rejected_commands\": " << v.rejected_commands
+      << ", \"foreign_commands\": " << v.foreign_commands
+      << ", \"foreign_statuses\": " << v.foreign_statuses
       << ", \"ready_at_end\": " << (v.ready_at_end ? "true" : "false")
       << ", \"late_join\": " << (v.late_join ? "true" : "false") << ", \"watchdog\": \""
       << v.watchdog << "\"";

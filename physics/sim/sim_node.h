@@ -100,6 +100,12 @@ struct VehicleRunSummary {
   std::int64_t missed_ticks = 0;      ///< lockstep: ticks it did not answer in time
   std::int64_t late_commands = 0;     ///< answers for a tick already left
   std::int64_t rejected_commands = 0; ///< non-finite, out of range, wrong tick
+  /// RotorCommands for it from a participant that is not its agent's (the
+  /// one whose VehicleStatus announces it): refused, never flown.
+  std::int64_t foreign_commands = 0;
+  /// VehicleStatus samples for it from another participant while its
+  /// agent's writer lives: ignored.
+  std::int64_t foreign_statuses = 0;
   bool ready_at_end = false;
   bool late_join = false;             ///< lockstep: ready after tick 0, or a new agent process (restart)
   std::string watchdog;               ///< the firmware watchdog's stage at the end

@@ -22,7 +22,7 @@ endif()
 
 if(SBLIMP_WITH_DDS)
   # sblimp-cmd end to end: the binary against in-process readers and writers.
-  # DDS domains: 180..186 cmd.
+  # DDS domains: 180..188 cmd.
   sblimp_add_gtest(NAME tools_cmd_test SOURCES cmd_test.cpp
     LIBS sblimp::mission_topic LABELS "unit;dds" DDS_DOMAIN 180)
   target_compile_definitions(tools_cmd_test PRIVATE SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>")

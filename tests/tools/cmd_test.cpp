@@ -1,6 +1,8 @@
 // sblimp-cmd end to end: the binary's missions and e-stop reach in-process
-// readers (also one that joins late), echo prints what a writer sends, and
-// bad arguments exit 2.
+// readers (also one that joins late) and it waits for the addressed agent's
+// answer (a stand-in agent here: the agent's own answers are tested in
+// tests/agents/agent_seam_test.cpp), echo prints what a writer sends, and bad
+// arguments exit 2.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -9,6 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <future>
+#include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,11 +37,85 @@ enum Offset : int {
   kEchoLatchedOffset,
   kNoReaderOffset,
   kLandHereOffset,
+  kNoAgentOffset,
+  kRefusedOffset,
+};
+
+// Answers every Mission and EmergencyStop as an agent does (CommandAck in
+// the vehicle's partition): applied, or refused with `refusal`.
+class AnsweringAgent {
+ public:
+  AnsweringAgent(dds_domainid_t domain, std::vector<std::uint16_t> vehicles,
+                 const char* refusal = nullptr)
+      : participant_(domain),
+        mission_topic_(participant_),
+        estop_topic_(participant_),
+        ack_topic_(participant_),
+        sub_(participant_, Partitions(vehicles)),
+        vehicles_(std::move(vehicles)),
+        refusal_(refusal) {
+    for (std::uint16_t v : vehicles_) {
+      pubs_.push_back(std::make_unique<dds::Publisher>(participant_, dds::VehiclePartition(v)));
+      acks_.push_back(std::make_unique<dds::Writer<sblimp_CommandAck>>(
+          *pubs_.back(), ack_topic_, dds::TopicQos<sblimp_CommandAck>(dds::RunMode::kLockstep)));
+    }
+    missions_.emplace(sub_, mission_topic_,
+                      dds::TopicQos<sblimp_Mission>(dds::RunMode::kLockstep), 8,
+                      [this](const sblimp_Mission& m, const dds_sample_info_t&) {
+                        Answer(m.vehicle_id, sblimp_COMMAND_KIND_MISSION, m.mission_id,
+                               m.header.stamp_ns);
+                      });
+    estops_.emplace(sub_, estop_topic_,
+                    dds::TopicQos<sblimp_EmergencyStop>(dds::RunMode::kLockstep), 8,
+                    [this](const sblimp_EmergencyStop& e, const dds_sample_info_t&) {
+                      for (std::uint16_t v : vehicles_)
+                        Answer(v, sblimp_COMMAND_KIND_EMERGENCY_STOP, e.engaged ? 1 : 0,
+                               e.header.stamp_ns);
+                    });
+  }
+
+ private:
+  static std::vector<std::string> Partitions(const std::vector<std::uint16_t>& vehicles) {
+    std::vector<std::string> p{dds::kSwarmPartition};
+    for (std::uint16_t v : vehicles) p.push_back(dds::VehiclePartition(v));
+    return p;
+  }
+  void Answer(std::uint16_t vehicle, sblimp_CommandKind kind, std::uint32_t id,
+              std::int64_t stamp) {
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      if (vehicles_[i] != vehicle) continue;
+      sblimp_CommandAck a{};
+      a.vehicle_id = vehicle;
+      a.kind = kind;
+      a.command_id = id;
+      a.command_stamp_ns = stamp;
+      a.applied = refusal_ == nullptr;
+      if (refusal_ != nullptr) {
+        std::snprintf(a.field, sizeof a.field, "circle.radius_m");
+        std::snprintf(a.reason, sizeof a.reason, "%s", refusal_);
+      }
+      acks_[i]->write(a);
+    }
+  }
+  dds::Participant participant_;
+  dds::Topic<sblimp_Mission> mission_topic_;
+  dds::Topic<sblimp_EmergencyStop> estop_topic_;
+  dds::Topic<sblimp_CommandAck> ack_topic_;
+  dds::Subscriber sub_;
+  std::vector<std::uint16_t> vehicles_;
+  const char* refusal_;
+  std::vector<std::unique_ptr<dds::Publisher>> pubs_;
+  std::vector<std::unique_ptr<dds::Writer<sblimp_CommandAck>>> acks_;
+  // Last, so they go first (their callbacks use the writers above).
+  std::optional<dds::ListenerReader<sblimp_Mission>> missions_;
+  std::optional<dds::ListenerReader<sblimp_EmergencyStop>> estops_;
 };
 
 // Runs sblimp-cmd with `args`; returns its exit code (-1 if it did not exit).
-int RunCmd(const std::string& args, std::string* out = nullptr) {
-  const std::string command = std::string(SBLIMP_CMD_PATH) + " " + args + " 2>/dev/null";
+// With `with_stderr`, `out` gets stderr too.
+int RunCmd(const std::string& args, std::string* out = nullptr, bool with_stderr = false) {
+  const std::string command =
+      std::string(SBLIMP_CMD_PATH) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
   std::FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return -1;
   char buf[4096];
@@ -58,14 +136,15 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-TEST(CmdMission, CircleReachesAReaderThatJoinsLate) {
+TEST(CmdMission, CircleReachesAnAgentThatJoinsLate) {
   const int offset = kLateReaderOffset;
   auto code = std::async(std::launch::async, [&] {
     return RunCmd(Domain(offset) +
-                  " --wait 8 --vehicle 3 circle --radius 0.8 --speed 0.2 --center 0 0 1 "
+                  " --wait 8 --timeout 10 --vehicle 3 circle --radius 0.8 --speed 0.2 --center 0 0 1 "
                   "--plane xz --mission-id 7");
   });
   std::this_thread::sleep_for(300ms);  // the command is up and waiting
+  AnsweringAgent answers(TestDomain(offset), {3});
   dds::Participant agent(TestDomain(offset));
   dds::Topic<sblimp_Mission> topic(agent);
   dds::Subscriber in(agent, {dds::VehiclePartition(3), dds::kSwarmPartition});
@@ -93,7 +172,11 @@ TEST(CmdMission, StopToTwoVehiclesWithOneId) {
   dds::Subscriber in2(agents, dds::VehiclePartition(2));
   dds::Reader<sblimp_Mission> r1(in1, topic, qos);
   dds::Reader<sblimp_Mission> r2(in2, topic, qos);
-  EXPECT_EQ(RunCmd(Domain(offset) + " --vehicle 1,2 stop --mission-id 42"), 0);
+  AnsweringAgent answers(TestDomain(offset), {1, 2});
+  std::string out;
+  EXPECT_EQ(RunCmd(Domain(offset) + " --vehicle 1,2 stop --mission-id 42", &out, true), 0) << out;
+  EXPECT_NE(out.find("vehicle 1 applied mission 42"), std::string::npos) << out;
+  EXPECT_NE(out.find("vehicle 2 applied mission 42"), std::string::npos) << out;
   dds::SampleBuffer<sblimp_Mission> buffer(4);
   for (auto* reader : {&r1, &r2}) {
     ASSERT_EQ(TakeWithin(agents, *reader, buffer), 1u);
@@ -113,8 +196,12 @@ TEST(CmdEStop, EngageThenRelease) {
   dds::Reader<sblimp_EmergencyStop> reader(
       in, topic, dds::TopicQos<sblimp_EmergencyStop>(dds::RunMode::kLockstep));
   dds::SampleBuffer<sblimp_EmergencyStop> buffer(4);
+  AnsweringAgent answers(TestDomain(offset), {3, 4});
 
-  EXPECT_EQ(RunCmd(Domain(offset) + " estop --all --reason 'operator says stop'"), 0);
+  std::string out;
+  EXPECT_EQ(RunCmd(Domain(offset) + " estop --all --reason 'operator says stop'", &out, true), 0);
+  EXPECT_NE(out.find("e-stop ENGAGED acknowledged by 2 vehicle(s): 3, 4"), std::string::npos)
+      << out;
   ASSERT_EQ(TakeWithin(agent, reader, buffer), 1u);
   EXPECT_TRUE(buffer[0].engaged);
   EXPECT_STREQ(buffer[0].reason, "operator says stop");
@@ -185,12 +272,45 @@ TEST(CmdEcho, GetsTheLatchedEStopAndTimesOutWithoutCount) {
 }
 
 TEST(CmdMission, NoReaderExits3) {
-  EXPECT_EQ(RunCmd(Domain(kNoReaderOffset) + " --wait 0.2 --linger 0 --vehicle 9 hover --at 0 0 1"),
+  std::string out;
+  EXPECT_EQ(RunCmd(Domain(kNoReaderOffset) + " --wait 0.2 --timeout 0.2 --vehicle 9 hover --at 0 0 1",
+                   &out, true),
             3);
+  EXPECT_NE(out.find("no agent for vehicle 9 answered"), std::string::npos) << out;
+  EXPECT_EQ(RunCmd(Domain(kNoReaderOffset) + " --timeout 0.2 estop --all", &out, true), 3);
+  EXPECT_NE(out.find("no vehicle acknowledged the e-stop"), std::string::npos) << out;
+}
+
+// The vehicle 4242: a reader of its partition that is not its agent
+// (a recorder) is no answer.
+TEST(CmdMission, ARecorderIsNoAnswer) {
+  const int offset = kNoAgentOffset;
+  dds::Participant recorder(TestDomain(offset));
+  dds::Topic<sblimp_Mission> topic(recorder);
+  dds::Subscriber all(recorder, dds::kAllPartitions);
+  dds::Reader<sblimp_Mission> reader(all, topic,
+                                     dds::TopicQos<sblimp_Mission>(dds::RunMode::kLockstep));
+  std::string out;
+  EXPECT_EQ(RunCmd(Domain(offset) + " --timeout 0.5 --vehicle 4242 hover --at 0 0 1", &out, true),
+            3);
+  EXPECT_NE(out.find("no agent for vehicle 4242 answered within 0.5 s"), std::string::npos) << out;
+}
+
+TEST(CmdMission, ARefusalIsPrintedWithItsReasonAndExits4) {
+  const int offset = kRefusedOffset;
+  AnsweringAgent answers(TestDomain(offset), {2}, "above 100 m");
+  std::string out;
+  EXPECT_EQ(RunCmd(Domain(offset) + " --vehicle 2 circle --radius 50 --speed 0.1 --mission-id 9",
+                   &out, true),
+            4);
+  EXPECT_NE(out.find("vehicle 2 refused mission 9: circle.radius_m: above 100 m"),
+            std::string::npos)
+      << out;
 }
 
 TEST(CmdMission, LandWithoutAtLandsWhereTheEstimateIs) {
   const int offset = kLandHereOffset;
+  AnsweringAgent answers(TestDomain(offset), {5});
   auto code = std::async(std::launch::async, [&] {
     return RunCmd(Domain(offset) + " --wait 8 --vehicle 5 land --mission-id 3");
   });
@@ -233,6 +353,8 @@ TEST(CmdArguments, BadArgumentsExit2) {
       "--vehicle 3 circle --speed 0.1",                       // missing --radius
       "circle --radius 1 --speed 0.1",                        // no --vehicle
       "--vehicle 3 circle --radius -1 --speed 0.1",           // refused by the seam
+      "--vehicle 3 circle --radius 1e9 --speed 0.1",          // refused by the mission table
+      "--vehicle 3 hover --at 1e300 0 1",                     // refused by the mission table
       "--vehicle 3 circle --radius 1 --speed 0.1 --plane xq", // bad choice
       "--vehicle 3 hover --at 1 2",                           // two of three numbers
       "--vehicle 3 hover --at 1 2 nan",                       // refused: not finite

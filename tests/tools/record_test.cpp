@@ -167,7 +167,7 @@ TEST(Recorder, TwoVehiclesSeveralTopicsAndAGap) {
   EXPECT_EQ(db.CountRows("EmergencyStop"), 1);
   EXPECT_EQ(db.CountRows("Imu"), 0);
   EXPECT_EQ(db.CountRows("NoSuchTopic"), 0);
-  EXPECT_EQ(db.Topics().size(), 16u);
+  EXPECT_EQ(db.Topics().size(), 17u);
   EXPECT_EQ(db.CountRowsPerTopic().at("GroundTruth"), 8);
   EXPECT_EQ(db.Vehicles("GroundTruth"), (std::vector<std::uint16_t>{1, 2}));
 
@@ -426,7 +426,7 @@ TEST(Recorder, AppendKeepsTheRowsAndRecordsTheOutage) {
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 2)), "recorder restarted");
   EXPECT_EQ(sqlite3_step(q), SQLITE_DONE);
   sqlite3_finalize(q);
-  EXPECT_EQ(db.Topics().size(), 16u) << "outages is no topic";
+  EXPECT_EQ(db.Topics().size(), 17u) << "outages is no topic";
   std::remove(path.c_str());
 }
 

@@ -8,14 +8,16 @@
 //   sblimp-cmd echo TOPIC [--vehicle N] [--count K] [--timeout S]   (one JSON line per sample)
 //
 // Latched writes (Mission, EmergencyStop) are transient local: the sample
-// lives only as long as its writer. So after creating the writers the tool
-// waits (up to --wait s) until every writer has matched a reader, writes,
-// then lingers (--linger s, extended while new readers keep matching, never
-// past --wait) so the matched readers receive it and late joiners still get
-// it. Exit codes: 0 delivered, 3 written but some writer never matched a
-// reader (nobody got it), 1 runtime error, 2 bad arguments.
-// (A Writer::wait_for_acks in the dds layer would let this wait for the
-// readers' acknowledgements instead of lingering; the layer has none yet.)
+// lives only as long as its writer, so the writers stay until the answers
+// are in. A mission waits (up to --wait s) until its writer has matched a
+// reader, is written, and then waits (up to --timeout s, default 2) for the
+// addressed agents' CommandAck: applied, or refused and why. A recorder is
+// not an answer. The e-stop is written at once (a reader that matches later
+// still gets it), and then reports which vehicles acknowledged it.
+// Exit codes: 0 applied by every addressed vehicle (e-stop: acknowledged by
+// at least one), 3 some vehicle did not answer within --timeout ("no agent
+// for vehicle N answered"), 4 some vehicle refused it, 1 runtime error, 2
+// bad arguments.
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -52,6 +54,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitRuntime = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitNotDelivered = 3;
+constexpr int kExitRefused = 4;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 std::atomic<bool> g_stop{false};
@@ -94,18 +97,47 @@ struct Common {
   std::vector<std::uint16_t> vehicles;
   int domain = 0;
   double wait_s = 2.0;
-  double linger_s = 0.5;
   std::optional<std::uint32_t> mission_id;
   double duration_s = 0.0;
+  double timeout_s = 2.0;  ///< [s] how long to wait for the agents' answers
+};
+
+// The agents' answers (CommandAck, every partition), read from before the
+// command is written so that none is missed.
+class Answers {
+ public:
+  explicit Answers(const dds::Participant& participant)
+      : topic_(participant),
+        sub_(participant, dds::kAllPartitions),
+        reader_(sub_, topic_, dds::TopicQos<sblimp_CommandAck>(dds::RunMode::kLockstep)),
+        buffer_(64) {}
+  /// The answers to (kind, command stamp) so far, by vehicle.
+  std::map<std::uint16_t, sblimp_CommandAck> Poll(sblimp_CommandKind kind, std::int64_t stamp_ns) {
+    while (reader_.take(buffer_) > 0)
+      for (const sblimp_CommandAck& a : buffer_) heard_.push_back(a);
+    std::map<std::uint16_t, sblimp_CommandAck> answers;
+    for (const sblimp_CommandAck& a : heard_)
+      if (a.kind == kind && a.command_stamp_ns == stamp_ns) answers[a.vehicle_id] = a;
+    return answers;
+  }
+
+ private:
+  dds::Topic<sblimp_CommandAck> topic_;
+  dds::Subscriber sub_;
+  dds::Reader<sblimp_CommandAck> reader_;
+  dds::SampleBuffer<sblimp_CommandAck> buffer_;
+  std::vector<sblimp_CommandAck> heard_;  // every answer since the start (a few)
 };
 
 // ---- Latched publishing --------------------------------------------------
 
-// Waits for every writer to match, writes each sample, lingers. Returns the
-// exit code.
-template <typename T>
+// Writes each sample in its partition and, while the writers still hold
+// them, returns `after_write()`: the exit code. With `await_readers` it
+// first waits (up to --wait) until every writer has matched a reader.
+template <typename T, typename AfterWrite>
 int PublishLatched(const dds::Participant& participant, const std::vector<std::string>& partitions,
-                   std::vector<T*> samples, const Common& common, const char* what) {
+                   std::vector<T*> samples, const Common& common, const char* what,
+                   bool await_readers, AfterWrite&& after_write) {
   dds::Topic<T> topic(participant);
   const dds::Qos qos = dds::TopicQos<T>(dds::RunMode::kLockstep);
   std::vector<std::unique_ptr<dds::Publisher>> publishers;
@@ -115,21 +147,13 @@ int PublishLatched(const dds::Participant& participant, const std::vector<std::s
     writers.push_back(std::make_unique<dds::Writer<T>>(*publishers.back(), topic, qos));
   }
   const auto give_up = std::chrono::steady_clock::now() + Seconds(common.wait_s);
-  // The most readers each writer has had: a reader that took the sample and
-  // left (echo --count 1) still counts as delivered.
-  std::vector<std::int32_t> most(writers.size(), 0);
-  auto update = [&] {
-    std::int32_t total = 0;
-    bool all = true;
-    for (std::size_t i = 0; i < writers.size(); ++i) {
-      const std::int32_t n = writers[i]->matched_readers();
-      most[i] = std::max(most[i], n);
-      total += n;
-      all = all && most[i] > 0;
-    }
-    return std::make_pair(all, total);
+  auto all_matched = [&] {
+    for (const auto& w : writers)
+      if (w->matched_readers() < 1) return false;
+    return true;
   };
-  while (!update().first && std::chrono::steady_clock::now() < give_up && !g_stop.load())
+  while (await_readers && !all_matched() && std::chrono::steady_clock::now() < give_up &&
+         !g_stop.load())
     std::this_thread::sleep_for(5ms);
 
   for (std::size_t i = 0; i < writers.size(); ++i) {
@@ -141,31 +165,76 @@ int PublishLatched(const dds::Participant& participant, const std::vector<std::s
       return kExitRuntime;
     }
   }
+  return after_write();
+}
 
-  // Linger: reliable delivery to the matched readers, and a window for
-  // late joiners; extended when a reader matches, bounded by --wait.
-  std::int32_t seen = update().second;
-  auto linger_until = std::chrono::steady_clock::now() + Seconds(common.linger_s);
-  while (std::chrono::steady_clock::now() < linger_until && !g_stop.load()) {
+// Waits up to --timeout for every vehicle's answer to its sample; prints
+// each. The exit code: 0 all applied, 4 one refused, 3 one never answered.
+int AwaitMissionAnswers(Answers& answers, const std::vector<std::uint16_t>& vehicles,
+                        const std::vector<sblimp_Mission*>& samples, const Common& common) {
+  const auto give_up = std::chrono::steady_clock::now() + Seconds(common.timeout_s);
+  std::map<std::uint16_t, sblimp_CommandAck> got;
+  auto collect = [&] {
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      const auto heard = answers.Poll(sblimp_COMMAND_KIND_MISSION, samples[i]->header.stamp_ns);
+      const auto it = heard.find(vehicles[i]);
+      if (it != heard.end() && it->second.command_id == samples[i]->mission_id)
+        got[vehicles[i]] = it->second;
+    }
+    return got.size() == vehicles.size();
+  };
+  while (!collect() && std::chrono::steady_clock::now() < give_up && !g_stop.load())
     std::this_thread::sleep_for(10ms);
-    const std::int32_t now = update().second;
-    if (now > seen)
-      linger_until = std::max(linger_until,
-                              std::min(give_up, std::chrono::steady_clock::now() +
-                                                    Seconds(common.linger_s)));
-    seen = now;
-  }
-
   int code = kExitOk;
-  for (std::size_t i = 0; i < writers.size(); ++i) {
-    std::fprintf(stderr, "sblimp-cmd: %s -> partition %s, %d reader(s)\n", what,
-                 partitions[i].c_str(), static_cast<int>(most[i]));
-    if (most[i] < 1) code = kExitNotDelivered;
+  for (std::uint16_t v : vehicles) {
+    const auto it = got.find(v);
+    if (it == got.end()) {
+      std::fprintf(stderr,
+                   "sblimp-cmd: no agent for vehicle %u answered within %.1f s (is it running, "
+                   "and its world ticking, on domain %d?)\n",
+                   static_cast<unsigned>(v), common.timeout_s, common.domain);
+      code = std::max(code, kExitNotDelivered);
+    } else if (!it->second.applied) {
+      std::fprintf(stderr, "sblimp-cmd: vehicle %u refused mission %u: %s: %s\n",
+                   static_cast<unsigned>(v), it->second.command_id, it->second.field,
+                   it->second.reason);
+      code = code == kExitNotDelivered ? code : kExitRefused;
+    } else {
+      std::fprintf(stderr, "sblimp-cmd: vehicle %u applied mission %u\n",
+                   static_cast<unsigned>(v), it->second.command_id);
+    }
   }
-  if (code == kExitNotDelivered)
-    std::fprintf(stderr, "sblimp-cmd: no reader matched within %.1f s: not delivered\n",
-                 common.wait_s);
   return code;
+}
+
+// The e-stop's acknowledgements: until --timeout, or 0.5 s after the last
+// new one. 0 when at least one vehicle acknowledged it, 3 when none did.
+int AwaitEstopAnswers(Answers& answers, const sblimp_EmergencyStop& sample, const Common& common) {
+  constexpr auto kQuietAfterLast = 500ms;
+  const auto give_up = std::chrono::steady_clock::now() + Seconds(common.timeout_s);
+  std::size_t seen = 0;
+  auto last_new = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < give_up && !g_stop.load()) {
+    const std::size_t n =
+        answers.Poll(sblimp_COMMAND_KIND_EMERGENCY_STOP, sample.header.stamp_ns).size();
+    if (n > seen) {
+      seen = n;
+      last_new = std::chrono::steady_clock::now();
+    }
+    if (seen > 0 && std::chrono::steady_clock::now() - last_new > kQuietAfterLast) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  const auto heard = answers.Poll(sblimp_COMMAND_KIND_EMERGENCY_STOP, sample.header.stamp_ns);
+  std::string list;
+  for (const auto& [vehicle, ack] : heard) list += (list.empty() ? "" : ", ") + std::to_string(vehicle);
+  if (heard.empty()) {
+    std::fprintf(stderr, "sblimp-cmd: no vehicle acknowledged the e-stop within %.1f s\n",
+                 common.timeout_s);
+    return kExitNotDelivered;
+  }
+  std::fprintf(stderr, "sblimp-cmd: e-stop %s acknowledged by %zu vehicle(s): %s\n",
+               sample.engaged ? "ENGAGED" : "release", heard.size(), list.c_str());
+  return kExitOk;
 }
 
 // ---- Missions --------------------------------------------------------------
@@ -217,12 +286,17 @@ int SendMissions(const Common& common, const std::function<MissionOrder(std::uin
     partitions.push_back(dds::VehiclePartition(v));
   }
   dds::Participant participant(static_cast<dds_domainid_t>(common.domain));
+  Answers answers(participant);
   std::vector<sblimp_Mission*> pointers;
   for (auto& s : samples) pointers.push_back(&s.mission);
   const char* kind = sblimp::agents::MissionKindName(samples.front().mission);
   std::fprintf(stderr, "sblimp-cmd: mission %u (%s) for %zu vehicle(s)\n", id, kind,
                samples.size());
-  return PublishLatched<sblimp_Mission>(participant, partitions, pointers, common, "Mission");
+  return PublishLatched<sblimp_Mission>(participant, partitions, pointers, common, "Mission",
+                                        true, [&] {
+                                          return AwaitMissionAnswers(answers, common.vehicles,
+                                                                     pointers, common);
+                                        });
 }
 
 // ---- Echo ------------------------------------------------------------------
@@ -325,9 +399,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--wait", common.wait_s, "latched writes: wait up to S s for readers (default 2)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--linger", common.linger_s,
-                 "latched writes: stay S s after writing (default 0.5)")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", common.timeout_s,
+                 "wait up to S s for the agents' answers (default 2)")
+      ->check(CLI::Range(0.0, 3600.0));
 
   // Mission subcommands and their options.
   auto mission_options = [&](CLI::App* sub) {
@@ -451,9 +525,11 @@ int main(int argc, char** argv) {
       CopyText(sample.issuer, sizeof sample.issuer, Issuer());
       CopyText(sample.reason, sizeof sample.reason, reason);
       dds::Participant participant(static_cast<dds_domainid_t>(common.domain));
+      Answers answers(participant);
       std::fprintf(stderr, "sblimp-cmd: e-stop %s\n", estop_all ? "ENGAGED" : "released");
-      return PublishLatched<sblimp_EmergencyStop>(participant, {dds::kSwarmPartition},
-                                                  {&sample}, common, "EmergencyStop");
+      return PublishLatched<sblimp_EmergencyStop>(
+          participant, {dds::kSwarmPartition}, {&sample}, common, "EmergencyStop", false,
+          [&] { return AwaitEstopAnswers(answers, sample, common); });
     }
     if (hover->parsed()) {
       return SendMissions(common, [&](std::uint16_t) {

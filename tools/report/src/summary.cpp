@@ -199,7 +199,13 @@ std::string VehicleJson(const VehicleScore& v, bool with_id) {
       << ", \"watchdog_stop_s\": " << JsonNumber(t.watchdog_stop_s)
       << ", \"latched_s\": " << JsonNumber(t.latched_s)
       << ", \"latched_reason\": " << common::JsonQuoted(t.latched_reason)
-      << ", \"lost_samples\": " << t.lost_samples;
+      << ", \"lost_samples\": " << t.lost_samples << ", \"rejections\": {";
+    bool first = true;
+    for (const auto& [counter, n] : t.rejections) {
+      o << (first ? "" : ", ") << common::JsonQuoted(counter) << ": " << n;
+      first = false;
+    }
+    o << "}";
   }
   o << "}";
   return o.str();
@@ -255,6 +261,8 @@ SimSummary ReadSimSummary(const std::string& path) {
       ReadNumber(v, "contacts", sv.contacts);
       ReadNumber(v, "commands", sv.commands);
       ReadNumber(v, "missed_ticks", sv.missed_ticks);
+      ReadNumber(v, "foreign_commands", sv.foreign_commands);
+      ReadNumber(v, "foreign_statuses", sv.foreign_statuses);
       if (const Json* es = v.Get("events"); es != nullptr && es->kind == Json::Kind::kArray)
         for (const Json& e : es->items) {
           if (e.kind != Json::Kind::kObject) continue;
@@ -399,6 +407,17 @@ std::string SummaryTable(const RunScore& score) {
                     Fixed(t.latched_s, 2).c_str(), static_cast<long long>(t.lost_samples),
                     t.latched_reason.empty() ? "" : "  latched: ", t.latched_reason.c_str());
       o << line;
+    }
+  }
+  bool any_refusal = false;
+  for (const VehicleScore& v : score.vehicles) any_refusal = any_refusal || !v.timeline.rejections.empty();
+  if (any_refusal) {
+    o << "\ninputs refused at the agents' seams (VehicleStatus.rejections):\n";
+    for (const VehicleScore& v : score.vehicles) {
+      if (v.timeline.rejections.empty()) continue;
+      o << "  vehicle " << v.id << ":";
+      for (const auto& [counter, n] : v.timeline.rejections) o << " " << counter << " " << n;
+      o << "\n";
     }
   }
   if (!score.gaps.empty()) {

@@ -98,6 +98,23 @@ void LoadLatch(const record::RecordDb& db, std::uint16_t id, std::int64_t origin
   if (reason != nullptr) t->latched_reason = reinterpret_cast<const char*>(reason);
 }
 
+// The largest value of each of the vehicle's RejectionCounters (they only
+// grow while one agent runs), the ones above 0.
+void LoadRejections(const record::RecordDb& db, std::uint16_t id, VehicleTimeline* t) {
+  if (!detail::HasTable(db, "VehicleStatus")) return;
+  static const char* const kCounters[] = {
+      "non_finite_input", "stale_input",   "out_of_range", "unknown_vehicle",
+      "wrong_tick",       "sequence_gap",  "tracking_invalid", "foreign_writer",
+      "out_of_window",    "out_of_order",  "duplicate",    "missions_rejected"};
+  for (const char* name : kCounters) {
+    const std::string column = std::string("rejections_") + name;
+    if (!detail::HasColumn(db, "VehicleStatus", column)) continue;
+    detail::Query q(db, "SELECT MAX(" + column + ") FROM VehicleStatus WHERE vehicle_id = ?");
+    q.Bind(1, id);
+    if (q.Step() && !q.IsNull(0) && q.Int64(0) > 0) t->rejections[name] = q.Int64(0);
+  }
+}
+
 }  // namespace
 
 std::string DiedReason(const LaunchRecord::Child& child) {
@@ -199,8 +216,14 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
   for (VehicleScore& v : score->vehicles) {
     scored.insert(v.id);
     VehicleTimeline& t = v.timeline;
-    if (const auto it = in_sim.find(v.id); it != in_sim.end()) FillFromEvents(*it->second, &t);
+    if (const auto it = in_sim.find(v.id); it != in_sim.end()) {
+      FillFromEvents(*it->second, &t);
+      const SimSummary::Vehicle& sv = *it->second;
+      if (sv.foreign_commands > 0) t.rejections["world_foreign_commands"] = sv.foreign_commands;
+      if (sv.foreign_statuses > 0) t.rejections["world_foreign_statuses"] = sv.foreign_statuses;
+    }
     LoadLatch(db, v.id, origin_ns, &t);
+    LoadRejections(db, v.id, &t);
     for (const GapCount& g : score->gaps)
       if (g.vehicle == v.id) t.lost_samples += g.lost;
     const std::string name = "vehicle " + std::to_string(v.id);
@@ -214,6 +237,17 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
            (t.latched_reason.empty() ? "" : " (" + t.latched_reason + ")"));
     if (!std::isnan(t.agent_lost_s) && std::isnan(t.agent_back_s))
       fail(name + ": its agent was lost at " + Seconds(t.agent_lost_s) + " and never came back");
+    // Refusals cost nothing by themselves (a refused input never latches
+    // anything): named, and a reason only through what they caused above.
+    if (!t.rejections.empty()) {
+      std::string what = name + ": its agent refused";
+      bool first = true;
+      for (const auto& [counter, n] : t.rejections) {
+        what += (first ? " " : ", ") + std::to_string(n) + " " + counter;
+        first = false;
+      }
+      note(what);
+    }
     if (sim != nullptr && v.samples == 0 && score->sim_time_s > score->settle_s &&
         in_sim.count(v.id) > 0)
       fail(name + ": never flown by its agent (no reference recorded)");

@@ -58,6 +58,14 @@ inline bool HasTable(const record::RecordDb& db, const std::string& table) {
   return q.Step();
 }
 
+inline bool HasColumn(const record::RecordDb& db, const std::string& table,
+                      const std::string& column) {
+  Query q(db, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  q.Bind(1, table);
+  q.Bind(2, column);
+  return q.Step();
+}
+
 struct Reference {
   std::array<double, 3> p_WB{};
   std::array<double, 3> v_WB_W{};

@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -58,7 +59,10 @@ struct VehicleTimeline {
   double latched_s = std::numeric_limits<double>::quiet_NaN();  ///< supervisor motors off, latched
   std::string latched_reason;
   std::int64_t lost_samples = 0;  ///< Header.seq gaps on its topics in the recording
-  bool flagged() const;           ///< any of the above
+  /// What its agent refused at its seam (VehicleStatus.rejections, the
+  /// largest count recorded), by counter name; only the counters above 0.
+  std::map<std::string, std::int64_t> rejections;
+  bool flagged() const;           ///< any of the above but rejections
 };
 
 /// One vehicle's score. NaN where there was nothing to measure (no joined
@@ -103,6 +107,8 @@ struct SimSummary {
     std::int64_t contacts = 0;
     std::int64_t commands = 0;
     std::int64_t missed_ticks = 0;
+    std::int64_t foreign_commands = 0;  ///< RotorCommands the world refused: not from its agent
+    std::int64_t foreign_statuses = 0;  ///< VehicleStatus ignored: another participant's
     std::vector<Event> events;
   };
   std::vector<Vehicle> vehicles;
