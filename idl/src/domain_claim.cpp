@@ -118,9 +118,9 @@ std::vector<Rival> DomainClaim::Rivals() const {
   return rivals;
 }
 
-std::optional<Rival> DomainClaim::Winner() const {
+std::optional<Rival> DomainClaim::Winner(bool unclaimed_wins) const {
   for (const Rival& r : Rivals())
-    if (!r.claim || r.claim->OlderThan(claim_)) return r;
+    if ((!r.claim && unclaimed_wins) || (r.claim && r.claim->OlderThan(claim_))) return r;
   return std::nullopt;
 }
 

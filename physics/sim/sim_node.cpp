@@ -213,6 +213,7 @@ struct SimNode::Impl {
   // recorder, echo and realtime readers.
   void Publish() {
     const std::int64_t t = sim.time_ns();
+    published_tick = sim.tick();
     OpenTick();
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       VehicleLink& v = vehicles[i];
@@ -619,6 +620,7 @@ struct SimNode::Impl {
   std::int64_t missed_total = 0;
   std::int64_t unknown_vehicle = 0;
   std::int64_t start_ns = 0;  // sim time of the run's start, for events
+  std::uint64_t published_tick = UINT64_MAX;  // the last tick Publish wrote
   // Declared after everything its callback touches: destroyed first, and
   // its destruction waits for a running callback.
   std::atomic<dds_entity_t> command_reader{0};  // commands' handle, for the receive thread
@@ -672,8 +674,10 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
         std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), kPollSlice));
     }
   }
-  // The last state, so late joiners and the launcher see the end.
-  m.Publish();
+  // The last state, so late joiners and the launcher see the end (unless
+  // a stop came before the tick advanced: then it is out already, and the
+  // same tick twice is one an agent refuses as a duplicate).
+  if (m.published_tick != sim.tick()) m.Publish();
   m.PublishStatus(rtf(), true);
   for (auto& v : m.vehicles) {
     v.tick.flush();

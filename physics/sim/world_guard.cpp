@@ -1,5 +1,7 @@
 #include "world_guard.h"
 
+#include <spdlog/spdlog.h>
+
 namespace sblimp::sim {
 namespace {
 
@@ -26,8 +28,20 @@ WorldGuard::~WorldGuard() {
 
 void WorldGuard::Watch(std::atomic<bool>* stop) {
   watch_ = std::thread([this, stop] {
+    bool warned = false;
     while (!done_.load()) {
-      if (const auto holder = claim_.Winner()) {
+      // Running, only an older claim stops this run: a SimStatus writer
+      // without one (a stray or hostile participant, or a world of an older
+      // build started after this run) must not take every blimp down.
+      if (!warned) {
+        if (const auto stray = claim_.Winner(true); stray && !stray->claim) {
+          spdlog::warn("a SimStatus writer without a run claim joined DDS domain {} ({}): "
+                       "ignored while this run flies",
+                       claim_.domain(), stray->Describe());
+          warned = true;
+        }
+      }
+      if (const auto holder = claim_.Winner(false)) {
         std::lock_guard<std::mutex> lock(mutex_);
         conflict_ = dds::DomainTakenMessage(claim_.domain(), *holder);
         stop->store(true);

@@ -6,7 +6,8 @@
 /// alone) and refuses when a run that stays over it is already there; a
 /// world started alone first watches discovery for kClaimWindow (the
 /// launcher has done that for its own). While the world runs, a thread
-/// keeps looking, so a rival discovered late still stops the younger run.
+/// keeps looking, so a rival with an older claim discovered late still
+/// stops the younger run; one without a claim is logged and ignored then.
 
 #include <atomic>
 #include <chrono>

@@ -1,16 +1,17 @@
 # Scenario tests: the paper's experiments flown end to end through
 # sblimp-launch (world, agent processes, recorder) and scored from the
 # recording. Label "scenario": Release only (ASan runs "unit"). DDS
-# domains 140..149 and 190..192.
+# domains 130, 140..149 and 190..192.
 find_package(SQLite3 REQUIRED)
 sblimp_add_gtest(NAME scenario_test SOURCES scenario_test.cpp
   LIBS sblimp_report sblimp_record SQLite::SQLite3 sblimp_test_cpu_share LABELS "scenario;dds" DDS_DOMAIN 140)
 target_compile_definitions(scenario_test PRIVATE
   SBLIMP_LAUNCH_PATH="$<TARGET_FILE:sblimp-launch>"
   SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>"
+  SBLIMP_CHAOS_PATH="$<TARGET_FILE:sblimp-chaos>"
   SBLIMP_SCENARIOS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   SBLIMP_SCENARIO_WORK="${CMAKE_CURRENT_BINARY_DIR}/runs")
-add_dependencies(scenario_test sblimp-launch sblimp-cmd)
+add_dependencies(scenario_test sblimp-launch sblimp-cmd sblimp-chaos)
 # Each case runs several processes in lockstep: run them one at a time so
 # a busy 2-core machine does not stretch a tick past its timeout.
 set(serial "${CMAKE_CURRENT_BINARY_DIR}/scenario_serial.cmake")

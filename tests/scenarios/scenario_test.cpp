@@ -427,3 +427,44 @@ TEST(Scenario, KilledRecorderIsRestartedAndItsOutageNamed) {
 }
 
 }  // namespace
+
+// No input can take a blimp down: a participant on the run's domain
+// publishes hostile ticks, samples, missions, rotor commands, statuses and
+// world statuses (tests/support/chaos_main.cpp) for 6 s of wall time mid-run. Every
+// blimp flies on (no latch, no watchdog, nothing lost, no missed tick),
+// the run is clean, and every refusal is counted where the report shows it.
+TEST(Scenario, HostilePublisherTakesNoBlimpDown) {
+  const int offset = -10;  // domain 130: 140..149 and 190..192 are taken
+  const int domain = Domain(offset);
+  const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "hostile";
+  fs::remove_all(dir);  // before the watcher starts: it must not see an older run
+  int chaos_code = -1;
+  std::thread chaos([&] {
+    WaitForSimTime(dir, 2.0);
+    const std::string cmd = std::string(SBLIMP_CHAOS_PATH) + " --domain " +
+                            std::to_string(domain) + " --vehicles 1,2,3 --duration 6 --rate 100 > " +
+                            dir.string() + "-chaos.log 2>&1";
+    const int status = std::system(cmd.c_str());
+    chaos_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  });
+  // Lockstep runs some 8x real time here: 80 s of sim outlasts the 6 s of
+  // chaos on an idle machine, and on a busy one chaos covers less of it.
+  Fly("three", 80, offset, "hostile");
+  chaos.join();
+  EXPECT_EQ(chaos_code, 0) << ReadText(dir.string() + "-chaos.log");
+  ExpectNoMisses(dir);
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("verdict: clean"), std::string::npos) << log;
+  const std::string summary = ReadText(dir / "summary.json");
+  for (int id : {1, 2, 3}) {
+    const std::size_t at = summary.find("\"id\": " + std::to_string(id) + ", ");
+    ASSERT_NE(at, std::string::npos) << summary;
+    const std::size_t refusals = summary.find("\"rejections\": {", at);
+    ASSERT_NE(refusals, std::string::npos) << summary;
+    const std::string r = summary.substr(refusals, summary.find('}', refusals) - refusals);
+    for (const char* counter : {"\"foreign_writer\"", "\"missions_rejected\"",
+                                "\"world_foreign_commands\"", "\"world_foreign_statuses\""})
+      EXPECT_NE(r.find(counter), std::string::npos) << "vehicle " << id << ": " << r;
+  }
+  std::printf("hostile publisher: %s\n", ReadText(dir.string() + "-chaos.log").c_str());
+}

@@ -13,3 +13,8 @@ find_package(Threads REQUIRED)
 target_link_libraries(sblimp_test_cpu_share PUBLIC Threads::Threads PRIVATE sblimp_warnings)
 add_executable(sblimp-cpu-share cpu_share_main.cpp)
 target_link_libraries(sblimp-cpu-share PRIVATE sblimp_test_cpu_share sblimp_warnings)
+
+# sblimp-chaos: hostile samples on a run's domain (Scenario.HostilePublisherTakesNoBlimpDown).
+find_package(CLI11 REQUIRED)
+add_executable(sblimp-chaos chaos_main.cpp)
+target_link_libraries(sblimp-chaos PRIVATE sblimp::idl CLI11::CLI11 sblimp_warnings)

@@ -240,7 +240,7 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
     // Refusals cost nothing by themselves (a refused input never latches
     // anything): named, and a reason only through what they caused above.
     if (!t.rejections.empty()) {
-      std::string what = name + ": its agent refused";
+      std::string what = name + ": inputs refused (agent and world)";
       bool first = true;
       for (const auto& [counter, n] : t.rejections) {
         what += (first ? " " : ", ") + std::to_string(n) + " " + counter;

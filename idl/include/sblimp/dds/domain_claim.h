@@ -82,9 +82,9 @@ class DomainClaim {
   int domain() const noexcept { return domain_; }
   /// The other runs seen right now.
   std::vector<Rival> Rivals() const;
-  /// A rival that stays over this run (an older claim, or a world without
-  /// one), if any is seen right now.
-  std::optional<Rival> Winner() const;
+  /// A rival that stays over this run (an older claim, or, unless
+  /// `unclaimed_wins` is false, a world without one), if any is seen now.
+  std::optional<Rival> Winner(bool unclaimed_wins = true) const;
   /// Winner(), polled for up to `window` (or until `stop`); the first one seen.
   std::optional<Rival> WaitForWinner(std::chrono::milliseconds window,
                                      const std::atomic<bool>* stop = nullptr) const;

@@ -33,11 +33,17 @@ class Writer {
 
   /// Sets sample.header.seq to this writer's next sequence number, then
   /// writes. Returns DDS_RETCODE_OK, or e.g. DDS_RETCODE_TIMEOUT when a
-  /// reliable reader kept the history full for kMaxBlockingTime. A failed
-  /// write still uses up its number, so the reader sees the loss as a gap.
+  /// reliable reader kept the history full for kMaxBlockingTime. A write
+  /// that failed on the way (a timeout) still uses up its number, so the
+  /// reader sees the loss as a gap; a sample Cyclone refused to serialise
+  /// (an enum value the type does not have) was never sent, and its number
+  /// goes to the next sample.
   dds_return_t write(T& sample) noexcept {
-    sample.header.seq = next_seq_++;
-    return dds_write(entity_.get(), &sample);
+    const std::uint64_t seq = next_seq_++;
+    sample.header.seq = seq;
+    const dds_return_t rc = dds_write(entity_.get(), &sample);
+    if (rc == DDS_RETCODE_BAD_PARAMETER || rc == DDS_RETCODE_ERROR) next_seq_ = seq;
+    return rc;
   }
   /// Writes `sample` unchanged, Header.seq included (replay, relays, and
   /// samples whose number was taken earlier with reserve_seq()).
