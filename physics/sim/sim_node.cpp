@@ -8,7 +8,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
-#include <cstring>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include <thread>
 
 #include "sblimp/common/json_string.h"
+#include "sblimp/dds/speaker_lock.h"
 #include "sim_topics.h"
 
 namespace sblimp::sim {
@@ -112,11 +112,8 @@ struct VehicleLink {
   // The rotor range a command must lie in (the true vehicle's, fixed).
   double u_min_N = 0, u_max_N = 0;
   dds_instance_handle_t status_writer = 0;  // the agent process announcing it
-  // Under Impl::answer_mutex: the agent's participant (from its status
-  // writer), and its RotorCommand writer once one was checked against it.
-  dds_guid_t agent_participant{};
-  bool agent_known = false;
-  dds_instance_handle_t command_writer = 0;
+  // Its agent's participant: the only one whose statuses and commands count.
+  std::unique_ptr<dds::SpeakerLock> agent = std::make_unique<dds::SpeakerLock>();
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
   physics::WatchdogStage watchdog = physics::WatchdogStage::kIdle;  // last seen
   VehicleRunSummary summary;
@@ -333,9 +330,7 @@ struct SimNode::Impl {
       // the vehicle (a stray or hostile status would unready it, or take
       // over its commands); a restarted agent is heard once the old one is
       // gone, from its next status.
-      dds_guid_t old_agent{};
-      if (v->status_writer != 0 && writer != v->status_writer &&
-          dds::MatchedWriterParticipant(statuses.handle(), v->status_writer, &old_agent)) {
+      if (!v->agent->Claim(statuses.handle(), writer)) {
         ++v->summary.foreign_statuses;
         continue;
       }
@@ -344,15 +339,6 @@ struct SimNode::Impl {
         v->summary.late_join = true;
         spdlog::warn("vehicle {}: a new agent at tick {} (restarted?)", v->id, sim.tick());
         Event(v, "new agent");
-      }
-      if (writer != v->status_writer) {
-        // Its commands are taken from this participant only (Accept).
-        dds_guid_t participant{};
-        const bool known = dds::MatchedWriterParticipant(statuses.handle(), writer, &participant);
-        std::lock_guard<std::mutex> lock(answer_mutex);
-        v->agent_participant = participant;
-        v->agent_known = known;
-        v->command_writer = 0;
       }
       v->status_writer = writer;
       if (s.ready && !v->ready) {
@@ -400,20 +386,6 @@ struct SimNode::Impl {
     if (Accept(c, writer, received)) all_answered.notify_one();
   }
 
-  // True when `writer` belongs to the participant of v's agent. Checked
-  // once per writer (Cyclone's matched-publication lookup), then cached.
-  bool FromItsAgent(VehicleLink& v, dds_instance_handle_t writer) {
-    if (writer == v.command_writer && writer != 0) return true;
-    dds_guid_t participant{};
-    const dds_entity_t reader = command_reader.load();
-    if (!v.agent_known || reader <= 0 ||
-        !dds::MatchedWriterParticipant(reader, writer, &participant) ||
-        std::memcmp(&participant, &v.agent_participant, sizeof participant) != 0)
-      return false;
-    v.command_writer = writer;
-    return true;
-  }
-
   // Checks and stores one command; true when it completed the open tick.
   bool Accept(const sblimp_RotorCommand& c, dds_instance_handle_t writer,
               Clock::time_point received) {
@@ -428,7 +400,7 @@ struct SimNode::Impl {
       ++v.summary.rejected_commands;
       return false;
     }
-    if (!FromItsAgent(v, writer)) {  // a stray or hostile writer: never flown
+    if (!v.agent->FromSpeaker(command_reader.load(), writer)) {  // stray or hostile: never flown
       ++v.summary.foreign_commands;
       return false;
     }

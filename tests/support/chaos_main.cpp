@@ -56,6 +56,15 @@ struct Target {
         stranger_mission(pub, mi, dds::TopicQos<sblimp_Mission>(dds::RunMode::kLockstep)),
         command(pub, c, dds::TopicQos<sblimp_RotorCommand>(dds::RunMode::kLockstep)),
         status(pub, s, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kLockstep)) {}
+  // Hostile in what it says, not in how: every writer is matched (to the
+  // run's recorder at least) before the first sample, as any publisher that
+  // wants to be heard waits, so a recording of it has no gaps.
+  bool Matched() const {
+    return sensor_tick.matched_readers() > 0 && tick.matched_readers() > 0 &&
+           imu.matched_readers() > 0 && mocap.matched_readers() > 0 &&
+           mission.matched_readers() > 0 && stranger_mission.matched_readers() > 0 &&
+           command.matched_readers() > 0 && status.matched_readers() > 0;
+  }
   std::uint16_t id;
   dds::Publisher pub;
   dds::Writer<sblimp_SensorTick> sensor_tick;
@@ -198,6 +207,15 @@ int main(int argc, char** argv) {
     targets.push_back(std::make_unique<Target>(participant, static_cast<std::uint16_t>(v),
                                                sensor_tick, tick, imu, mocap, mission, command,
                                                status));
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  auto all_matched = [&] {
+    for (const auto& t : targets)
+      if (!t->Matched()) return false;
+    return sim_status.matched_readers() > 0;
+  };
+  while (!all_matched() && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the reverse direction too
   Chaos chaos{std::mt19937_64(seed)};
   const auto period = std::chrono::duration<double>(1.0 / rate_hz);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration_s);

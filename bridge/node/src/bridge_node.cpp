@@ -1,6 +1,7 @@
 #include "sblimp/bridge/bridge_node.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include "sblimp/common/json_string.h"
 #include "sblimp/crtp/codec.h"
 #include "sblimp/crtp/quantize.h"
+#include "sblimp/dds/speaker_lock.h"
 #include "sblimp/link/crtp_link.h"
 
 namespace sblimp::bridge {
@@ -197,7 +199,18 @@ struct VehicleRoute {
     latency_ns.reserve(std::min<std::size_t>(o.latency_samples, 1 << 16));
   }
 
+  // Setpoints and statuses count only from the vehicle's agent (the
+  // participant of its VehicleStatus writer): no other participant flies it.
+  bool FromAgent(const dds_sample_info_t& info) {
+    if (agent.FromSpeaker(setpoint_reader.load(), info.publication_handle)) return true;
+    foreign_inputs.fetch_add(1);
+    return false;
+  }
+
   BridgeVehicle spec;
+  dds::SpeakerLock agent;
+  std::atomic<dds_entity_t> status_reader{0}, setpoint_reader{0};  // for the receive thread
+  std::atomic<std::uint64_t> foreign_inputs{0};  // refused: not from its agent
   dds::Publisher publisher;
   dds::Subscriber subscriber;
   dds::Writer<sblimp_Imu> imu;
@@ -282,8 +295,9 @@ struct BridgeNode::Impl {
       full_state_readers.emplace_back(
           r.subscriber, full_state_topic,
           dds::TopicQos<sblimp_FullStateSetpoint>(dds::RunMode::kRealtime), 4,
-          [route, notify](const sblimp_FullStateSetpoint& s, const dds_sample_info_t&) {
+          [route, notify](const sblimp_FullStateSetpoint& s, const dds_sample_info_t& info) {
             if (s.vehicle_id != route->spec.id) return;
+            if (!route->FromAgent(info)) return;
             {
               std::lock_guard<std::mutex> lock(route->mutex);
               route->box.full_state = s;
@@ -291,12 +305,14 @@ struct BridgeNode::Impl {
             }
             notify();
           });
+      r.setpoint_reader.store(full_state_readers.back().handle());
     } else {
       velocity_readers.emplace_back(
           r.subscriber, velocity_topic,
           dds::TopicQos<sblimp_VelocitySetpoint>(dds::RunMode::kRealtime), 4,
-          [route, notify](const sblimp_VelocitySetpoint& s, const dds_sample_info_t&) {
+          [route, notify](const sblimp_VelocitySetpoint& s, const dds_sample_info_t& info) {
             if (s.vehicle_id != route->spec.id) return;
+            if (!route->FromAgent(info)) return;
             {
               std::lock_guard<std::mutex> lock(route->mutex);
               route->box.velocity = s;
@@ -304,6 +320,7 @@ struct BridgeNode::Impl {
             }
             notify();
           });
+      r.setpoint_reader.store(velocity_readers.back().handle());
     }
     mocap_readers.emplace_back(
         r.subscriber, mocap_topic, dds::TopicQos<sblimp_MocapPose>(dds::RunMode::kRealtime), 8,
@@ -319,8 +336,12 @@ struct BridgeNode::Impl {
         });
     status_readers.emplace_back(
         r.subscriber, status_topic, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kRealtime),
-        4, [route, notify](const sblimp_VehicleStatus& s, const dds_sample_info_t&) {
+        4, [route, notify](const sblimp_VehicleStatus& s, const dds_sample_info_t& info) {
           if (s.vehicle_id != route->spec.id) return;
+          if (!route->agent.Claim(route->status_reader.load(), info.publication_handle)) {
+            route->foreign_inputs.fetch_add(1);  // another participant speaking for it
+            return;
+          }
           std::int32_t bits = 0;  // read as bits (UBSan: never load a garbage enum)
           static_assert(sizeof bits == sizeof s.state, "SupervisorState is 32-bit");
           std::memcpy(&bits, &s.state, sizeof bits);
@@ -330,6 +351,7 @@ struct BridgeNode::Impl {
           }
           notify();
         });
+    r.status_reader.store(status_readers.back().handle());
     // Telemetry from the firmware, written from the link thread.
     r.conn->set_imu_callback([route](const connection::ImuSample& s) {
       sblimp_Imu out{};
@@ -585,6 +607,7 @@ BridgeRunSummary BridgeNode::Run(const std::atomic<bool>& stop, double duration_
     {
       std::lock_guard<std::mutex> lock(route->mutex);
       v.poses_superseded = route->box.poses_superseded;
+      v.foreign_inputs = route->foreign_inputs.load();
     }
     v.protocol_version = s.protocol_version;
     v.connects = s.counters.connects;
@@ -663,7 +686,8 @@ std::string BridgeRunSummary::Json() const {
       << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops
       << ", \"poses_forwarded\": " << v.poses_forwarded
       << ", \"poses_untracked\": " << v.poses_untracked
-      << ", \"poses_superseded\": " << v.poses_superseded << ", \"imu\": " << v.imu
+      << ", \"poses_superseded\": " << v.poses_superseded
+      << ", \"foreign_inputs\": " << v.foreign_inputs << ", \"imu\": " << v.imu
       << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries
       << ", \"decode_errors\": " << v.decode_errors
       << ", \"health_warnings\": " << v.health_warnings << ", \"ack_rate\": " << v.ack_rate

@@ -16,11 +16,14 @@ constexpr double kStandardGravity_mps2 = 9.80665;
 
 using dds::AllFinite;
 sblimp_Vec3 V(const std::array<float, 3>& a) { return sblimp_Vec3{a[0], a[1], a[2]}; }
+double Norm(const sblimp_Vec3& v) { return std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z); }
 
 }  // namespace
 
 std::optional<crtp::Message> ToVelocityWorld(const sblimp_VelocitySetpoint& in) {
   if (!AllFinite(in.v_WB_W) || !std::isfinite(in.yaw_rate_radps)) return std::nullopt;
+  if (Norm(in.v_WB_W) > kMaxSetpointSpeed_mps || std::abs(in.yaw_rate_radps) > kMaxSetpointRate_radps)
+    return std::nullopt;
   crtp::VelocityWorld m;
   m.vx_m_s = static_cast<float>(in.v_WB_W.x);
   m.vy_m_s = static_cast<float>(in.v_WB_W.y);
@@ -32,6 +35,9 @@ std::optional<crtp::Message> ToVelocityWorld(const sblimp_VelocitySetpoint& in) 
 std::optional<crtp::Message> ToFullState(const sblimp_FullStateSetpoint& in) {
   if (!AllFinite(in.p_WB) || !AllFinite(in.v_WB_W) || !AllFinite(in.a_WB_W) ||
       !AllFinite(in.q_WB) || !AllFinite(in.w_WB_B))
+    return std::nullopt;
+  if (Norm(in.v_WB_W) > kMaxSetpointSpeed_mps || Norm(in.a_WB_W) > kMaxSetpointAccel_mps2 ||
+      Norm(in.w_WB_B) > kMaxSetpointRate_radps)
     return std::nullopt;
   crtp::FullStateSi si;
   si.p_m = {in.p_WB.x, in.p_WB.y, in.p_WB.z};

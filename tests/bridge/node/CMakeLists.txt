@@ -8,7 +8,7 @@ endif()
 sblimp_add_gtest(NAME bridge_node_topics_test SOURCES bridge_topics_test.cpp
   LIBS sblimp::bridge_node sblimp::crtp_text)
 
-# In one process against a virtual Crazyflie on loopback (DDS 155..159).
+# In one process against a virtual Crazyflie on loopback (DDS 111, 155..159).
 sblimp_add_gtest(NAME bridge_node_test SOURCES bridge_node_test.cpp
   LIBS sblimp::bridge_node sblimp::virtual_cf LABELS dds DDS_DOMAIN 155)
 

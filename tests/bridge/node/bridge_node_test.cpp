@@ -72,8 +72,13 @@ struct Rig {
     }
     return summary;
   }
+  // Connected, and the test's participant announced as the vehicle's agent
+  // (the bridge takes setpoints only from its agent's participant).
   bool Connected() {
-    return Eventually([&] { return node->VehicleStatus(0).state == connection::State::kConnected; });
+    const bool up =
+        Eventually([&] { return node->VehicleStatus(0).state == connection::State::kConnected; });
+    Supervisor(sblimp_SUPERVISOR_STATE_FLYING);
+    return up;
   }
   void Setpoint(double vx) {
     sblimp_VelocitySetpoint s{};
@@ -169,6 +174,47 @@ TEST(BridgeNode, SwarmEmergencyStopLatchesTheFirmware) {
   const BridgeRunSummary s = rig.Finish();
   EXPECT_GE(s.vehicles[0].emergency_stops, 1u);
   EXPECT_LE(s.vehicles[0].setpoints_forwarded, 1u);
+}
+
+// Another participant's setpoints and statuses for the vehicle are refused
+// while its agent lives: they never fly it and never stop it.
+TEST(BridgeNode, OnlyTheVehiclesAgentFliesIt) {
+  constexpr int kOffset = -44;  // domain 111: 150..169 are taken
+  Rig rig(kOffset);
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);
+  dds::Participant stranger(static_cast<dds_domainid_t>(Domain(kOffset)));
+  dds::Topic<sblimp_VelocitySetpoint> setpoint_topic(stranger);
+  dds::Topic<sblimp_VehicleStatus> status_topic(stranger);
+  dds::Publisher pub(stranger, dds::VehiclePartition(1));
+  dds::Writer<sblimp_VelocitySetpoint> setpoints(
+      pub, setpoint_topic, dds::TopicQos<sblimp_VelocitySetpoint>(dds::RunMode::kRealtime));
+  dds::Writer<sblimp_VehicleStatus> statuses(
+      pub, status_topic, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kRealtime));
+  ASSERT_TRUE(Eventually([&] { return setpoints.matched_readers() > 0 && statuses.matched_readers() > 0; }));
+  std::this_thread::sleep_for(300ms);
+  for (int i = 0; i < 20; ++i) {
+    sblimp_VelocitySetpoint s{};
+    s.vehicle_id = 1;
+    s.v_WB_W.x = 0.05;
+    setpoints.write(s);
+    sblimp_VehicleStatus st{};
+    st.vehicle_id = 1;
+    st.state = sblimp_SUPERVISOR_STATE_FLYING;
+    statuses.write(st);
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(200ms);
+  EXPECT_NE(rig.Stage(), virtual_cf::Stage::kFlying) << "a stranger's setpoints flew it";
+  // Out of range from its own agent: refused too (10 m/s is the most).
+  rig.Setpoint(50.0);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_NE(rig.Stage(), virtual_cf::Stage::kFlying) << "a 50 m/s setpoint flew it";
+  rig.Setpoint(0.05);
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kFlying; }));
+  const BridgeRunSummary s = rig.Finish();
+  EXPECT_GE(s.vehicles[0].foreign_inputs, 40u);
+  EXPECT_GE(s.vehicles[0].setpoints_rejected, 1u);
 }
 
 TEST(BridgeNode, ReconnectsWhenTheCrazyflieComesBack) {

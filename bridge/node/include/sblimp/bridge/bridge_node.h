@@ -117,7 +117,10 @@ struct BridgeVehicleSummary {
   std::uint64_t connects = 0, reconnects = 0;
   std::uint64_t log_stalls = 0;  ///< reconnects forced because log records stopped (reboot)
   std::uint64_t setpoints_forwarded = 0;  ///< agent setpoints sent up
-  std::uint64_t setpoints_rejected = 0;   ///< non-finite or not encodable
+  std::uint64_t setpoints_rejected = 0;   ///< non-finite, out of range, or not encodable
+  /// Setpoints and statuses refused: not from the vehicle's agent (the
+  /// participant of its VehicleStatus writer; dds::SpeakerLock).
+  std::uint64_t foreign_inputs = 0;
   std::uint64_t stops = 0, emergency_stops = 0;
   std::uint64_t idle_stops = 0;  ///< Stops sent to hold off the firmware's idle power-off
   std::uint64_t poses_forwarded = 0, poses_untracked = 0;

@@ -18,12 +18,21 @@
 
 namespace sblimp::bridge {
 
+/// The most a setpoint may ask of a blimp, whoever sent it: twice the
+/// mission table's top speed (core::mission_limits), a turn in 0.6 s, and
+/// 5 g. Beyond them the bridge refuses it rather than fly it.
+inline constexpr double kMaxSetpointSpeed_mps = 10.0;
+inline constexpr double kMaxSetpointRate_radps = 10.0;
+inline constexpr double kMaxSetpointAccel_mps2 = 50.0;
+
 /// velocity_world(vx, vy, vz, yaw rate in deg/s): what SBlimp firmware
 /// takes. The desired yaw itself does not fit the packet; the on-board
-/// controller integrates the rate. nullopt when a field is not finite.
+/// controller integrates the rate. nullopt when a field is not finite or
+/// beyond the limits above.
 std::optional<crtp::Message> ToVelocityWorld(const sblimp_VelocitySetpoint& in);
 /// full_state, quantized as cflib does (mm, mm/s, compressed quaternion,
-/// mrad/s). nullopt when a field is not finite or does not fit int16 mm.
+/// mrad/s). nullopt when a field is not finite, beyond the limits above,
+/// or does not fit int16 mm.
 std::optional<crtp::Message> ToFullState(const sblimp_FullStateSetpoint& in);
 /// extpose (x, y, z, qx, qy, qz, qw). nullopt when not tracked or not finite.
 std::optional<crtp::Message> ToExtPose(const sblimp_MocapPose& in);
