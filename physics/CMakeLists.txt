@@ -10,6 +10,7 @@ add_library(sblimp_physics STATIC
   src/random.cpp
   src/sensors.cpp
   src/simulation.cpp
+  src/swarm_check.cpp
   src/watchdog.cpp
   src/wind.cpp
   src/world.cpp

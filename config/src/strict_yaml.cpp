@@ -116,6 +116,17 @@ Eigen::Vector3d StrictMap::Vector(const std::string& key, const Eigen::Vector3d&
   return fallback;
 }
 
+Eigen::Vector3d StrictMap::VectorIn(const std::string& key, double min, double max) {
+  return ToVector(Take(key), Key(key), min, max);
+}
+
+Eigen::Vector3d StrictMap::VectorIn(const std::string& key, double min, double max,
+                                    const Eigen::Vector3d& fallback) {
+  if (Has(key)) return VectorIn(key, min, max);
+  taken_.insert(key);
+  return fallback;
+}
+
 std::string StrictMap::Text(const std::string& key) {
   const YAML::Node n = Take(key);
   if (!n.IsScalar()) Fail(n, Key(key), "must be a string");
@@ -176,11 +187,12 @@ double StrictMap::ToNumber(const YAML::Node& n, const std::string& key, double m
   return v;
 }
 
-Eigen::Vector3d StrictMap::ToVector(const YAML::Node& n, const std::string& key) const {
+Eigen::Vector3d StrictMap::ToVector(const YAML::Node& n, const std::string& key, double min,
+                                    double max) const {
   if (!n.IsSequence() || n.size() != 3) Fail(n, key, "must be a list of 3 numbers");
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i)
-    v[i] = ToNumber(n[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", -1e4, 1e4);
+    v[i] = ToNumber(n[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", min, max);
   return v;
 }
 

@@ -220,6 +220,10 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
     Apply(ReadLayer(m), &v);
     {
       StrictMap start = m.Map("start");
+      if (const YAML::Node p = start.node()["p_W_m"]; p && p.Mark().line >= 0) {
+        v.start_line = p.Mark().line + 1;
+        v.start_column = p.Mark().column + 1;
+      }
       v.start_p_W_m = start.Vector("p_W_m");
       v.start_yaw_rad = start.Number("yaw_deg", -360, 360, 0.0) * core::kDegToRad;
       start.Finish();

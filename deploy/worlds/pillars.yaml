@@ -3,6 +3,8 @@
 name: pillars
 seed: 23
 rates: {physics_hz: 1000, control_hz: 100}
+# Inside the walls: every vehicle of a swarm must start in here.
+room: {min_W_m: [-6, -5, 0], max_W_m: [6, 5, 3]}
 materials:
   concrete: {restitution: 0.6, friction: 0.7}
   steel: {restitution: 0.7, friction: 0.4}

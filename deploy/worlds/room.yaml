@@ -4,6 +4,8 @@
 name: room
 seed: 7
 rates: {physics_hz: 1000, control_hz: 100}
+# Inside the walls: every vehicle of a swarm must start in here.
+room: {min_W_m: [-5, -4, 0], max_W_m: [5, 4, 3]}
 wind_W_mps: [0, 0, 0]
 materials:
   concrete: {restitution: 0.6, friction: 0.7}

@@ -18,6 +18,7 @@
 
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/physics/simulation.h"
+#include "sblimp/physics/swarm_check.h"
 #include "sblimp/physics/world_config.h"
 #include "sim_node.h"
 #include "virtual_firmware.h"
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   try {
     swarm = config::LoadSwarmConfig(swarm_path);
     world = physics::LoadWorldConfig(world_path.empty() ? swarm.world_path : world_path);
+    physics::CheckSwarmAgainstWorld(swarm, world);  // starts in the room, clear of all
   } catch (const config::ConfigError& e) {
     std::cerr << "sblimp-sim: " << e.what() << "\n";
     return 2;

@@ -7,12 +7,6 @@
 namespace sblimp::physics {
 namespace {
 
-WorldParams WorldParamsFor(const WorldConfig& config) {
-  WorldParams p;
-  p.step_ns = config.physics_step_ns();
-  return p;
-}
-
 [[noreturn]] void Throw(const std::string& what, const core::Status& s) {
   throw std::invalid_argument(what + ": " + s.field() + ": " + s.reason());
 }

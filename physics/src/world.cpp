@@ -460,6 +460,32 @@ Status World::StepN(std::int64_t n, std::vector<ContactEvent>* contacts) {
   return Status::Ok();
 }
 
+std::vector<Overlap> World::Overlaps() {
+  Impl& w = *impl_;
+  w.world->performDiscreteCollisionDetection();
+  std::map<std::uint64_t, Overlap> found;  // pair key (lower code first) -> overlap
+  const int n = w.dispatcher->getNumManifolds();
+  for (int i = 0; i < n; ++i) {
+    const btPersistentManifold* m = w.dispatcher->getManifoldByIndexInternal(i);
+    const btCollisionObject* o0 = m->getBody0();
+    const btCollisionObject* o1 = m->getBody1();
+    double deepest = 1.0;
+    for (int j = 0; j < m->getNumContacts(); ++j)
+      deepest = std::min(deepest, static_cast<double>(m->getContactPoint(j).getDistance()));
+    if (deepest > 0) continue;
+    const std::uint32_t c0 = CodeOf(o0), c1 = CodeOf(o1);
+    const std::uint64_t key = (static_cast<std::uint64_t>(std::min(c0, c1)) << 32) | std::max(c0, c1);
+    Overlap& o = found[key];
+    o.a = w.RefOf(c0 < c1 ? o0 : o1);
+    o.b = w.RefOf(c0 < c1 ? o1 : o0);
+    o.depth_m = std::max(o.depth_m, -deepest);
+  }
+  std::vector<Overlap> out;
+  out.reserve(found.size());
+  for (const auto& [key, o] : found) out.push_back(o);
+  return out;
+}
+
 Status World::GetState(BlimpId id, core::RigidBodyState* out) const {
   const auto it = impl_->index_of.find(id);
   if (it == impl_->index_of.end()) return Status::Reject("id", "unknown blimp");

@@ -113,10 +113,19 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
       rates.Fail(rates.node(), rates.Key("control_hz"), "must divide physics_hz");
     rates.Finish();
   }
+  if (top.Has("room")) {
+    StrictMap room = top.Map("room");
+    c.has_room = true;
+    c.room_min_W_m = room.Vector("min_W_m");
+    c.room_max_W_m = room.Vector("max_W_m");
+    if (!(c.room_min_W_m.array() < c.room_max_W_m.array()).all())
+      room.Fail(room.node(), room.Key("max_W_m"), "must be above min_W_m on every axis");
+    room.Finish();
+  }
   c.wind.mean_W_mps = top.Vector("wind_W_mps", Eigen::Vector3d::Zero());
   if (top.Has("gusts")) {
     StrictMap g = top.Map("gusts");
-    c.wind.gust_sigma_W_mps = g.Vector("sigma_W_mps");
+    c.wind.gust_sigma_W_mps = g.VectorIn("sigma_W_mps", 0, 20);  // [m/s] a spread, never < 0
     c.wind.gust_correlation_s = g.Number("correlation_s", 1e-3, 3600, c.wind.gust_correlation_s);
     c.wind.step_ns = Milliseconds(g, "step_ms", 1000, c.wind.step_ns);
     Check(g, c.wind);
@@ -151,6 +160,7 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
   if (top.Has("obstacles")) {
     const YAML::Node list = top.Take("obstacles");
     if (!list.IsSequence()) top.Fail(list, "obstacles", "must be a list");
+    std::vector<std::string> where[4];  // planes, boxes, cylinders, windows
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node entry = list[i];
       const std::string at = "obstacles[" + std::to_string(i) + "]";
@@ -158,6 +168,7 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
         top.Fail(entry, at, "must be one of {floor, ceiling, box, wall, cylinder, window: {...}}");
       const std::string kind = entry.begin()->first.Scalar();
       StrictMap m(entry.begin()->second, at + "." + kind, source);
+      const std::string here = m.Where(entry, at + "." + kind);
       if (kind == "floor" || kind == "ceiling") {
         PlaneSpec p;
         const double z = m.Number("z_m", -1e4, 1e4);
@@ -166,13 +177,15 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
         p.material = ReadMaterial(m, materials);
         Check(m, p);
         c.planes.push_back(p);
+        where[0].push_back(here);
       } else if (kind == "box" || kind == "wall") {
         BoxSpec b;
         b.pose = ReadPose(m);
-        b.half_extents_m = m.Vector("half_extents_m");
+        b.half_extents_m = m.VectorIn("half_extents_m", 1e-3, 1e4);  // [m] each > 0
         b.material = ReadMaterial(m, materials);
         Check(m, b);
         c.boxes.push_back(b);
+        where[1].push_back(here);
       } else if (kind == "cylinder") {
         CylinderSpec cy;
         cy.pose = ReadPose(m);
@@ -181,6 +194,7 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
         cy.material = ReadMaterial(m, materials);
         Check(m, cy);
         c.cylinders.push_back(cy);
+        where[2].push_back(here);
       } else if (kind == "window") {
         WindowFrameSpec w;
         w.pose = ReadPose(m);
@@ -194,12 +208,14 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
         w.material = ReadMaterial(m, materials);
         Check(m, w);
         c.windows.push_back(w);
+        where[3].push_back(here);
       } else {
         top.Fail(entry.begin()->first, at + "." + kind,
                  "unknown obstacle (floor, ceiling, box, wall, cylinder, window)");
       }
       m.Finish();
     }
+    for (const auto& kind : where) c.obstacle_where.insert(c.obstacle_where.end(), kind.begin(), kind.end());
   }
   top.Finish();
   return c;
@@ -207,6 +223,12 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
 
 WorldConfig LoadWorldConfig(const std::string& path) {
   return ParseWorldConfig(config::ReadFile(path), path);
+}
+
+WorldParams WorldParamsFor(const WorldConfig& config) {
+  WorldParams p;
+  p.step_ns = config.physics_step_ns();
+  return p;
 }
 
 core::Status Populate(const WorldConfig& c, World* world) {

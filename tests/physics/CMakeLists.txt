@@ -36,3 +36,8 @@ if(SBLIMP_WITH_DDS)
   set_tests_properties(physics_sim_realtime PROPERTIES LABELS "dds;realtime" TIMEOUT 120
     RUN_SERIAL TRUE SKIP_RETURN_CODE 77 ENVIRONMENT "CYCLONEDDS_URI=${SBLIMP_LOOPBACK_URI}")
 endif()
+
+# The swarm against its world: every shipped swarm fits; each bad start is
+# refused at its line.
+sblimp_add_gtest(NAME physics_swarm_check_test SOURCES swarm_check_test.cpp LIBS sblimp::physics)
+target_compile_definitions(physics_swarm_check_test PRIVATE SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -47,6 +47,7 @@
 #include "live_view.h"
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/dds/domain_claim.h"
+#include "sblimp/physics/swarm_check.h"
 #include "sblimp/physics/world_config.h"
 #include "sblimp/report/report.h"
 
@@ -149,6 +150,7 @@ int main(int argc, char** argv) {
   try {
     swarm = config::LoadSwarmConfig(swarm_path);
     world = physics::LoadWorldConfig(swarm.world_path);
+    physics::CheckSwarmAgainstWorld(swarm, world);  // starts in the room, clear of all
   } catch (const config::ConfigError& e) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
     return 2;

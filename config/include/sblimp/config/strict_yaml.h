@@ -55,6 +55,11 @@ class StrictMap {
   double Number(const std::string& key, double min, double max, double fallback);
   Eigen::Vector3d Vector(const std::string& key);
   Eigen::Vector3d Vector(const std::string& key, const Eigen::Vector3d& fallback);
+  /// A vector whose every element lies in [min, max] (e.g. half extents,
+  /// noise levels: quantities that cannot be negative).
+  Eigen::Vector3d VectorIn(const std::string& key, double min, double max);
+  Eigen::Vector3d VectorIn(const std::string& key, double min, double max,
+                           const Eigen::Vector3d& fallback);
   std::string Text(const std::string& key);
   /// A string that must be one of `options`; `fallback` when the key is absent.
   std::string Choice(const std::string& key, std::initializer_list<const char*> options,
@@ -74,7 +79,10 @@ class StrictMap {
   void ForEachLeaf(const LeafFn& on_leaf, const std::string& prefix = "");
 
   double ToNumber(const YAML::Node& n, const std::string& key, double min, double max) const;
-  Eigen::Vector3d ToVector(const YAML::Node& n, const std::string& key) const;
+  /// [m] or whatever the key's unit: each element in [min, max] (default
+  /// [-1e4, 1e4], a coordinate).
+  Eigen::Vector3d ToVector(const YAML::Node& n, const std::string& key, double min = -1e4,
+                           double max = 1e4) const;
 
   std::string Key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   const YAML::Node& node() const { return node_; }

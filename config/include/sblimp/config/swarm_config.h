@@ -91,6 +91,11 @@ struct VehicleEntry {
   double lift_loss_at_s = -1;
   double lift_loss_g = 0;  ///< [g] [0, 100]: a leak never adds lift
   int line = 0;                      ///< where the entry starts, for later errors
+  /// Where start.p_W_m is written (1-based line and column), so a check
+  /// made later against the world (physics::CheckSwarmAgainstWorld) points
+  /// at it: "FILE:LINE:COLUMN: vehicles[i].start.p_W_m: why".
+  int start_line = 0;
+  int start_column = 0;
 };
 
 /// What a run may show and still be called clean by sblimp-launch's

@@ -129,6 +129,14 @@ struct ContactEvent {
   double impulse_Ns = 0;  ///< [N s] total normal impulse of the step
 };
 
+/// Two bodies whose collision shapes touch or interpenetrate now.
+struct Overlap {
+  /// a is the blimp of a blimp-obstacle pair, and the blimp added first of
+  /// a blimp-blimp pair.
+  BodyRef a, b;
+  double depth_m = 0;  ///< [m] >= 0, Bullet's deepest penetration of the pair
+};
+
 class World {
  public:
   /// Throws std::invalid_argument naming the bad field.
@@ -171,6 +179,12 @@ class World {
   core::Status Step(std::vector<ContactEvent>* contacts = nullptr);
   /// Advances n >= 0 steps; stops at the first rejection.
   core::Status StepN(std::int64_t n, std::vector<ContactEvent>* contacts = nullptr);
+
+  /// Bullet's collision detection on the present poses, without stepping:
+  /// every pair of bodies whose shapes touch or interpenetrate (distance
+  /// <= 0, where a contact begins), in body order. Checks a start with the
+  /// very shapes the world flies (sblimp-sim's swarm check).
+  std::vector<Overlap> Overlaps();
 
   // ---------------------------------------------------------- outputs ---
   /// Ground truth of a blimp; rejects an unknown id.

@@ -9,6 +9,8 @@
 ///   name: room                      # required, a label for summaries
 ///   seed: 42                        # optional uint, default 1: every random stream
 ///   rates: {physics_hz: 1000, control_hz: 100}   # optional, defaults shown
+///   room: {min_W_m: [-5, -4, 0], max_W_m: [5, 4, 3]}  # optional: the space inside
+///                                   # the walls; every vehicle must start in it
 ///   wind_W_mps: [0, 0, 0]           # optional constant wind
 ///   materials:                      # optional named materials
 ///     concrete: {restitution: 0.5, friction: 0.6}
@@ -59,6 +61,16 @@ struct WorldConfig {
   std::vector<BoxSpec> boxes;     ///< boxes and walls
   std::vector<CylinderSpec> cylinders;
   std::vector<WindowFrameSpec> windows;
+  /// The room's box (the space inside its walls, [m] in W) when the file
+  /// gives one: every vehicle must start inside it. Without one a room is
+  /// bounded only by its floors and ceilings.
+  bool has_room = false;
+  Eigen::Vector3d room_min_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d room_max_W_m = Eigen::Vector3d::Zero();
+  /// "FILE:LINE:COLUMN: obstacles[i].KIND" of each obstacle, in the order
+  /// Populate adds them (planes, boxes, cylinders, windows: the World's
+  /// ObstacleId), so a later check can say which obstacle it means.
+  std::vector<std::string> obstacle_where;
   WindParams wind;          ///< mean_W_mps from the file's wind_W_mps, plus the gusts
   MocapParams mocap;        ///< every blimp's motion capture
   ImuParams imu;            ///< every blimp's IMU
@@ -74,6 +86,11 @@ struct WorldConfig {
 WorldConfig ParseWorldConfig(const std::string& yaml_text, const std::string& source);
 /// Reads and parses a world file. Throws ConfigError (also for an unreadable file).
 WorldConfig LoadWorldConfig(const std::string& path);
+
+/// The Bullet world's parameters for this world file (its physics step;
+/// contact tuning at WorldParams' defaults). Simulation and the swarm check
+/// build their World from it, so both see the same shapes.
+WorldParams WorldParamsFor(const WorldConfig& config);
 
 /// Adds every obstacle and the wind to `world`.
 core::Status Populate(const WorldConfig& config, World* world);
