@@ -41,3 +41,20 @@ endif()
 # refused at its line.
 sblimp_add_gtest(NAME physics_swarm_check_test SOURCES swarm_check_test.cpp LIBS sblimp::physics)
 target_compile_definitions(physics_swarm_check_test PRIVATE SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# sblimp-sim refuses a swarm that does not fit its world: exit 2, the
+# message at the start's line and column, before any DDS.
+if(SBLIMP_WITH_DDS)
+  set(expect_exit ${PROJECT_SOURCE_DIR}/tests/bridge/crtp/expect_exit.cmake)
+  set(misfit ${CMAKE_CURRENT_SOURCE_DIR}/sim/misfit)
+  function(sim_refuses name file regex)
+    add_test(NAME physics_sim_refuses.${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:sblimp-sim>|--swarm|${misfit}/${file}|--domain|197|--duration|1"
+                     -DEXPECT=2 "-DSTDERR_REGEX=${regex}" -P ${expect_exit})
+    set_tests_properties(physics_sim_refuses.${name} PROPERTIES LABELS unit)
+  endfunction()
+  sim_refuses(overlapping_starts overlapping_starts.yaml
+    "^sblimp-sim: .*overlapping_starts.yaml:9:20: vehicles\\[1\\]\\.start\\.p_W_m: its balloon .* is not clear of vehicle 1's")
+  sim_refuses(outside_room outside_room.yaml
+    "outside_room.yaml:7:20: vehicles\\[0\\]\\.start\\.p_W_m: x = 9999 m is outside \\[-5, 5\\] m: outside the room of world room")
+endif()

@@ -60,3 +60,21 @@ if(SBLIMP_WITH_DDS)
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${launch_serial})
 endif()
+
+if(SBLIMP_WITH_DDS)
+  # sblimp-launch refuses a swarm that does not fit its world: exit 2 and
+  # the message, before it claims a domain or starts a child.
+  set(misfit ${PROJECT_SOURCE_DIR}/tests/physics/sim/misfit)
+  function(launch_refuses name file regex)
+    add_test(NAME tools_launch_refuses.${name}
+             COMMAND ${CMAKE_COMMAND}
+                     "-DCMD=$<TARGET_FILE:sblimp-launch>|${misfit}/${file}|--headless|--domain|198|--out|${CMAKE_CURRENT_BINARY_DIR}/misfit_run"
+                     -DEXPECT=2 "-DSTDERR_REGEX=${regex}"
+                     -P ${PROJECT_SOURCE_DIR}/tests/bridge/crtp/expect_exit.cmake)
+    set_tests_properties(tools_launch_refuses.${name} PROPERTIES LABELS unit)
+  endfunction()
+  launch_refuses(overlapping_starts overlapping_starts.yaml
+    "^sblimp-launch: .*overlapping_starts.yaml:9:20: vehicles\\[1\\]\\.start\\.p_W_m: its balloon .* is not clear of vehicle 1's")
+  launch_refuses(outside_room outside_room.yaml
+    "outside_room.yaml:7:20: vehicles\\[0\\]\\.start\\.p_W_m: x = 9999 m is outside \\[-5, 5\\] m: outside the room of world room")
+endif()
