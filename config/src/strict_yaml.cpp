@@ -40,6 +40,10 @@ void RefuseDuplicateKeys(const YAML::Node& node, const std::string& path,
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  // Text from anywhere (a file, a test, a fuzzer) obeys the files' limit.
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(source + ": is " + std::to_string(text.size()) + " bytes, more than the " +
+                      std::to_string(kMaxConfigBytes) + " a config file may have");
   YAML::Node root;
   try {
     root = YAML::Load(text);

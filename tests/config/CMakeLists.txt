@@ -3,3 +3,24 @@
 sblimp_add_gtest(NAME config_swarm_config_test SOURCES swarm_config_test.cpp LIBS sblimp::config)
 target_compile_definitions(config_swarm_config_test PRIVATE
   SBLIMP_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+
+# The loaders' libFuzzer targets with a replay main, so every build (and the
+# ASan preset) runs their properties on the corpus: the shipped files,
+# hand-made broken ones (fuzz/corpus) and seeded mutations of each;
+# tests/config/fuzz builds them with libFuzzer (.ci/run fuzzes for a bounded
+# time).
+set(fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+add_executable(config_swarm_fuzz_replay swarm_config_fuzz.cpp config_fuzz_replay.cpp)
+target_link_libraries(config_swarm_fuzz_replay PRIVATE sblimp::config sblimp::physics sblimp::link
+  sblimp_warnings)
+add_test(NAME config_swarm_fuzz_replay
+         COMMAND config_swarm_fuzz_replay swarm 300 ${PROJECT_SOURCE_DIR}/deploy/swarms
+                 ${PROJECT_SOURCE_DIR}/tests/scenarios ${PROJECT_SOURCE_DIR}/tests/bridge/node
+                 ${PROJECT_SOURCE_DIR}/tests/bridge/natnet/swarms
+                 ${PROJECT_SOURCE_DIR}/tests/physics/sim/misfit ${fuzz_corpus}/swarm)
+add_executable(config_world_fuzz_replay world_config_fuzz.cpp config_fuzz_replay.cpp)
+target_link_libraries(config_world_fuzz_replay PRIVATE sblimp::physics sblimp_warnings)
+add_test(NAME config_world_fuzz_replay
+         COMMAND config_world_fuzz_replay world 1000 ${PROJECT_SOURCE_DIR}/deploy/worlds
+                 ${fuzz_corpus}/world)
+set_tests_properties(config_swarm_fuzz_replay config_world_fuzz_replay PROPERTIES LABELS unit)

@@ -29,7 +29,7 @@ inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
 /// Parses YAML text; syntax errors become ConfigErrors naming source:line,
 /// and so does a key given twice in one mapping ("source:LINE:COLUMN:
 /// path.key: is given twice (first on line N)"), which YAML parsers keep
-/// silently.
+/// silently. Text longer than kMaxConfigBytes is refused as a file is.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 /// Reads a whole file; a ConfigError when it is unreadable, not a regular
 /// file (a folder, a device, a pipe) or larger than kMaxConfigBytes.

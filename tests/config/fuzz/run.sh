@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Builds the config loaders' libFuzzer targets with clang and fuzzes each
+# for a bounded time, seeded with every shipped swarm and world and the
+# hand-made broken files of corpus/.
+# Usage: tests/config/fuzz/run.sh [SECONDS_EACH] (default 60).
+# Fails (non-zero) on any crash, hang (an input over 10 s), sanitizer
+# report or property violation.
+set -euo pipefail
+seconds="${1:-60}"
+root="$(cd "$(dirname "$0")/../../.." && pwd)"
+build="$root/build/fuzz-config"
+cxx="$(command -v clang++-14 || command -v clang++)"
+
+cmake -S "$root/tests/config/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
+cmake --build "$build" --target swarm_config_fuzz world_config_fuzz
+
+# The corpus libFuzzer grows (build/, not committed), seeded from the source tree.
+seed() {  # seed NAME DIR...
+  local out="$build/corpus-$1"; shift
+  mkdir -p "$out"
+  local dir f
+  for dir in "$@"; do
+    for f in "$root/$dir"/*.yaml; do cp "$f" "$out/${dir//\//_}_$(basename "$f")"; done
+  done
+}
+seed swarm deploy/swarms tests/scenarios tests/bridge/node tests/bridge/natnet/swarms \
+  tests/physics/sim/misfit tests/config/fuzz/corpus/swarm
+seed world deploy/worlds tests/config/fuzz/corpus/world
+
+for target in swarm world; do
+  "$build/${target}_config_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=8192 -seed=1 -print_final_stats=1 "$build/corpus-$target"
+done
