@@ -97,6 +97,7 @@ std::vector<std::string> SwarmWorldProblems(const SwarmConfig& swarm, const Worl
     index_of[v.id] = i;
   }
   for (const Overlap& o : bullet.Overlaps()) {
+    if (o.a.kind != BodyRef::Kind::kBlimp) continue;  // static pairs: not the swarm's doing
     std::ostringstream depth;
     depth << o.depth_m;
     if (o.b.kind == BodyRef::Kind::kObstacle) {

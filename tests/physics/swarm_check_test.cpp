@@ -55,8 +55,10 @@ TEST(SwarmCheck, EveryShippedSwarmFitsItsWorld) {
       config::SwarmConfig swarm;
       try {
         swarm = config::LoadSwarmConfig(entry.path().string());
-      } catch (const config::ConfigError&) {
-        continue;  // a deliberately broken file (tests/bridge/node/broken.yaml)
+      } catch (const config::ConfigError& e) {
+        // The one deliberately broken file (tests/bridge/node/broken.yaml).
+        EXPECT_EQ(entry.path().filename().string(), "broken.yaml") << e.what();
+        continue;
       }
       SCOPED_TRACE(entry.path().string());
       EXPECT_NO_THROW(CheckSwarmAgainstWorld(swarm, LoadWorldConfig(swarm.world_path)));
