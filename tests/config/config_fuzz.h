@@ -30,6 +30,17 @@ inline bool FiniteIn(const Eigen::Vector3d& v, double lo, double hi) {
   return v.allFinite() && v.minCoeff() >= lo && v.maxCoeff() <= hi;
 }
 
+/// Counts of the replay, and the last refusal's text (per-seed report).
+struct Counts {
+  long accepted = 0;
+  long refused = 0;
+  std::string last_refusal;
+};
+inline Counts& counts() {
+  static Counts c;
+  return c;
+}
+
 /// Runs `load_and_check` on one input: 1 when it loaded, 0 when the loader
 /// refused it with a ConfigError (which must say where: "SOURCE:"), and
 /// aborts on anything else.
@@ -40,6 +51,7 @@ int LoadOrRefuse(const char* source, F&& load_and_check) {
     return 1;
   } catch (const config::ConfigError& e) {
     if (std::string(e.what()).rfind(source, 0) != 0) Fail("a refusal does not name the source:", e.what());
+    counts().last_refusal = e.what();
     return 0;
   } catch (const std::exception& e) {
     Fail("an exception other than ConfigError:", e.what());
@@ -49,13 +61,5 @@ int LoadOrRefuse(const char* source, F&& load_and_check) {
 }
 
 /// Counts of the replay (and of the last libFuzzer run, for the report).
-struct Counts {
-  long accepted = 0;
-  long refused = 0;
-};
-inline Counts& counts() {
-  static Counts c;
-  return c;
-}
 
 }  // namespace sblimp::fuzz

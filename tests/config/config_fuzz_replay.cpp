@@ -30,11 +30,12 @@ void Feed(const std::string& text, long* runs) {
   ++*runs;
 }
 
-void AddSeed(const fs::path& p, std::vector<std::string>* seeds) {
+void AddSeed(const fs::path& p, std::vector<std::string>* seeds, std::vector<std::string>* names) {
   std::ifstream f(p, std::ios::binary);
   std::ostringstream text;
   text << f.rdbuf();
   seeds->push_back(text.str());
+  names->push_back(p.parent_path().filename().string() + "/" + p.filename().string());
 }
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -108,7 +109,7 @@ int main(int argc, char** argv) {
   }
   const std::string name = argv[1];
   const long mutations = std::strtol(argv[2], nullptr, 10);
-  std::vector<std::string> seeds;
+  std::vector<std::string> seeds, names;
   for (int i = 3; i < argc; ++i) {
     const fs::path p = argv[i];
     if (fs::is_directory(p)) {
@@ -116,17 +117,25 @@ int main(int argc, char** argv) {
       for (const auto& e : fs::directory_iterator(p))
         if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
       std::sort(files.begin(), files.end());  // the same order everywhere
-      for (const auto& f : files) AddSeed(f, &seeds);
+      for (const auto& f : files) AddSeed(f, &seeds, &names);
     } else {
-      AddSeed(p, &seeds);
+      AddSeed(p, &seeds, &names);
     }
   }
   if (seeds.empty()) {
     std::fprintf(stderr, "%s replay: no seeds\n", name.c_str());
     return 2;
   }
+  // Each seed's outcome, one line: what a reader of the test log checks.
   long runs = 0;
-  for (const std::string& s : seeds) Feed(s, &runs);
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const long before = sblimp::fuzz::counts().accepted;
+    Feed(seeds[i], &runs);
+    const bool loaded = sblimp::fuzz::counts().accepted > before;
+    std::string why = loaded ? "" : sblimp::fuzz::counts().last_refusal;
+    why = why.substr(0, why.find('\n'));
+    std::printf("  %-44s %s%s\n", names[i].c_str(), loaded ? "accepted" : "refused: ", why.c_str());
+  }
   const long seeds_accepted = sblimp::fuzz::counts().accepted;
   std::mt19937 rng(20261219);
   for (const std::string& s : seeds)

@@ -31,6 +31,8 @@ using namespace sblimp;
 using fuzz::FiniteIn;
 using fuzz::Require;
 
+// A room with one obstacle of each kind, placed clear of the shipped
+// swarms' starts (so the seeds reach the check's end, not its first refusal).
 const physics::WorldConfig& Room() {
   static const physics::WorldConfig room = physics::ParseWorldConfig(
       "name: room\n"
@@ -38,8 +40,8 @@ const physics::WorldConfig& Room() {
       "obstacles:\n"
       "  - floor: {z_m: 0, material: {restitution: 0.6, friction: 0.7}}\n"
       "  - ceiling: {z_m: 3, material: {restitution: 0.6, friction: 0.7}}\n"
-      "  - box: {center_W_m: [2, 2, 1], half_extents_m: [0.5, 0.5, 1], material: {restitution: 0.5, friction: 0.5}}\n"
-      "  - cylinder: {center_W_m: [-2, -2, 1.5], radius_m: 0.1, half_height_m: 1.5, material: {restitution: 0.5, friction: 0.5}}\n"
+      "  - box: {center_W_m: [-4, 3, 1], half_extents_m: [0.3, 0.3, 1], material: {restitution: 0.5, friction: 0.5}}\n"
+      "  - cylinder: {center_W_m: [4.5, 3, 1.5], radius_m: 0.1, half_height_m: 1.5, material: {restitution: 0.5, friction: 0.5}}\n"
       "  - window: {center_W_m: [0, 3, 1.5], width_m: 3, height_m: 3, thickness_m: 0.05, opening_width_m: 1, opening_height_m: 1, material: {restitution: 0.5, friction: 0.5}}\n",
       "room.yaml");
   return room;

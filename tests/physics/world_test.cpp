@@ -347,5 +347,40 @@ TEST(World, RejectsBadInput) {
   EXPECT_NEAR(x.thrust_N[0], 0.01, 1e-4);  // the lag has converged to it
 }
 
+TEST(World, OverlapsReportsTouchingShapesWithoutStepping) {
+  // Two balloons (0.4 m semi-axes in x) 0.7 m apart overlap; a third 3 m
+  // away touches only the floor it sits in. Nothing moves.
+  World world;
+  const core::VehicleParams p;
+  BlimpInit init;
+  init.p_W_m = {0, 0, 1};
+  ASSERT_TRUE(world.AddBlimp(1, p, init));
+  init.p_W_m = {0.7, 0, 1};
+  ASSERT_TRUE(world.AddBlimp(2, p, init));
+  init.p_W_m = {3, 0, -p.body.L_b_m};  // the balloon's centre on the floor
+  ASSERT_TRUE(world.AddBlimp(3, p, init));
+  ObstacleId floor = 0;
+  ASSERT_TRUE(world.AddFloor(0, Material{}, &floor));
+  const std::vector<Overlap> overlaps = world.Overlaps();
+  ASSERT_EQ(overlaps.size(), 2u);
+  EXPECT_EQ(overlaps[0].a.kind, BodyRef::Kind::kBlimp);
+  EXPECT_EQ(overlaps[0].a.id, 1u);
+  EXPECT_EQ(overlaps[0].b.kind, BodyRef::Kind::kBlimp);
+  EXPECT_EQ(overlaps[0].b.id, 2u);
+  EXPECT_NEAR(overlaps[0].depth_m, 0.1, 0.02);  // 0.8 m of semi-axes at 0.7 m
+  EXPECT_EQ(overlaps[1].a.id, 3u);
+  EXPECT_EQ(overlaps[1].b.kind, BodyRef::Kind::kObstacle);
+  EXPECT_EQ(overlaps[1].b.id, floor);
+  EXPECT_NEAR(overlaps[1].depth_m, p.balloon.semi_axis_z_m, 0.02);
+  EXPECT_EQ(world.steps(), 0);
+  // Apart, nothing overlaps.
+  World apart;
+  init.p_W_m = {0, 0, 1};
+  ASSERT_TRUE(apart.AddBlimp(1, p, init));
+  init.p_W_m = {0.9, 0, 1};
+  ASSERT_TRUE(apart.AddBlimp(2, p, init));
+  EXPECT_TRUE(apart.Overlaps().empty());
+}
+
 }  // namespace
 }  // namespace sblimp::physics
