@@ -26,7 +26,8 @@ std::string Where(const SwarmConfig& swarm, std::size_t i) {
 
 // The first axis on which p leaves [lo, hi], as "x = 9999 m is outside
 // [-5, 5] m"; "" when p is inside.
-std::string Outside(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+std::string Outside(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi) {
   for (int k = 0; k < 3; ++k) {
     if (p[k] >= lo[k] && p[k] <= hi[k]) continue;
     std::ostringstream out;
@@ -70,11 +71,13 @@ std::vector<std::string> SwarmWorldProblems(const SwarmConfig& swarm, const Worl
       const bool ceiling = plane.normal_W.z() < 0 && plane.normal_W.head<2>().isZero();
       std::ostringstream why;
       if (floor || ceiling)
-        why << "z = " << p.z() << " m is " << (floor ? "at or below the floor" : "at or above the ceiling")
+        why << "z = " << p.z() << " m is "
+            << (floor ? "at or below the floor" : "at or above the ceiling")
             << " at z = " << plane.offset_m / plane.normal_W.z() << " m";
       else
         why << "is " << -height_m << " m inside a plane";
-      const std::string& at = k < world.obstacle_where.size() ? world.obstacle_where[k] : world_name;
+      const std::string& at =
+          k < world.obstacle_where.size() ? world.obstacle_where[k] : world_name;
       add(i, why.str() + " (" + at + ")");
     }
   }
@@ -102,9 +105,9 @@ std::vector<std::string> SwarmWorldProblems(const SwarmConfig& swarm, const Worl
     depth << o.depth_m;
     if (o.b.kind == BodyRef::Kind::kObstacle) {
       const std::size_t i = index_of.at(o.a.id);
-      const std::string at = o.b.id < world.obstacle_where.size() ? world.obstacle_where[o.b.id]
-                                                                   : world_name + " obstacle " +
-                                                                         std::to_string(o.b.id);
+      const std::string at = o.b.id < world.obstacle_where.size()
+                                 ? world.obstacle_where[o.b.id]
+                                 : world_name + " obstacle " + std::to_string(o.b.id);
       add(i, ShapeOf(swarm.vehicles[i].true_params) + " is not clear of " + at + " (" +
                  depth.str() + " m deep)");
     } else {
@@ -113,7 +116,8 @@ std::vector<std::string> SwarmWorldProblems(const SwarmConfig& swarm, const Worl
       std::ostringstream why;
       why << ShapeOf(swarm.vehicles[second].true_params) << " is not clear of vehicle "
           << swarm.vehicles[first].id << "'s (" << Key(first);
-      if (swarm.vehicles[first].start_line > 0) why << ", line " << swarm.vehicles[first].start_line;
+      if (swarm.vehicles[first].start_line > 0)
+        why << ", line " << swarm.vehicles[first].start_line;
       why << ") (" << depth.str() << " m deep)";
       add(second, why.str());
     }

@@ -215,7 +215,8 @@ WorldConfig ParseWorldConfig(const std::string& text, const std::string& source)
       }
       m.Finish();
     }
-    for (const auto& kind : where) c.obstacle_where.insert(c.obstacle_where.end(), kind.begin(), kind.end());
+    for (const auto& kind : where)
+      c.obstacle_where.insert(c.obstacle_where.end(), kind.begin(), kind.end());
   }
   top.Finish();
   return c;

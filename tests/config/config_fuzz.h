@@ -4,13 +4,12 @@
 // any other exception and any broken invariant of a loaded config is a
 // failure (abort, so libFuzzer and the replay both stop on it).
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "sblimp/config/strict_yaml.h"
 
@@ -25,7 +24,9 @@ inline void Require(bool ok, const char* what) {
   if (!ok) Fail(what);
 }
 
-inline bool FiniteIn(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+inline bool FiniteIn(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
 inline bool FiniteIn(const Eigen::Vector3d& v, double lo, double hi) {
   return v.allFinite() && v.minCoeff() >= lo && v.maxCoeff() <= hi;
 }
@@ -50,7 +51,8 @@ int LoadOrRefuse(const char* source, F&& load_and_check) {
     load_and_check();
     return 1;
   } catch (const config::ConfigError& e) {
-    if (std::string(e.what()).rfind(source, 0) != 0) Fail("a refusal does not name the source:", e.what());
+    if (std::string(e.what()).rfind(source, 0) != 0)
+      Fail("a refusal does not name the source:", e.what());
     counts().last_refusal = e.what();
     return 0;
   } catch (const std::exception& e) {

@@ -51,12 +51,13 @@ std::string Join(const std::vector<std::string>& lines) {
   return out;
 }
 
-const char* const kTokens[] = {"-1",  "-0.001", "1e308", "-1e308", ".nan", ".inf", "-.inf", "0x10",
-                               "{",   "}",      "[",     "]",      ": ",   ", ",   "\n",    "- ",
-                               "&a ", "*a",     "!!str ", "~",     "'",    "\"",   "#",     "9999",
-                               "<<: ", "? ",    "|\n",   "\t",     "\xff", "\0",   "1.5",   "id: 1"};
+const char* const kTokens[] = {
+    "-1", "-0.001", "1e308", "-1e308", ".nan", ".inf", "-.inf", "0x10",   "{",   "}",    "[",
+    "]",  ": ",     ", ",    "\n",     "- ",   "&a ",  "*a",    "!!str ", "~",   "'",    "\"",
+    "#",  "9999",   "<<: ",  "? ",     "|\n",  "\t",   "\xff",  "\0",     "1.5", "id: 1"};
 
-std::string Mutate(const std::string& base, const std::vector<std::string>& seeds, std::mt19937* rng) {
+std::string Mutate(const std::string& base, const std::vector<std::string>& seeds,
+                   std::mt19937* rng) {
   std::string s = base;
   auto pick = [&](std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>((*rng)() % n); };
   switch ((*rng)() % 7) {
@@ -141,8 +142,9 @@ int main(int argc, char** argv) {
   for (const std::string& s : seeds)
     for (long k = 0; k < mutations; ++k) Feed(Mutate(s, seeds, &rng), &runs);
   const auto& c = sblimp::fuzz::counts();
-  std::printf("%s replay: %zu seeds (%ld loaded), %ld inputs: %ld accepted, %ld refused, "
-              "0 crashed, 0 hung\n",
-              name.c_str(), seeds.size(), seeds_accepted, runs, c.accepted, c.refused);
+  std::printf(
+      "%s replay: %zu seeds (%ld loaded), %ld inputs: %ld accepted, %ld refused, "
+      "0 crashed, 0 hung\n",
+      name.c_str(), seeds.size(), seeds_accepted, runs, c.accepted, c.refused);
   return 0;
 }

@@ -40,9 +40,12 @@ const physics::WorldConfig& Room() {
       "obstacles:\n"
       "  - floor: {z_m: 0, material: {restitution: 0.6, friction: 0.7}}\n"
       "  - ceiling: {z_m: 3, material: {restitution: 0.6, friction: 0.7}}\n"
-      "  - box: {center_W_m: [-4, 3, 1], half_extents_m: [0.3, 0.3, 1], material: {restitution: 0.5, friction: 0.5}}\n"
-      "  - cylinder: {center_W_m: [4.5, 3, 1.5], radius_m: 0.1, half_height_m: 1.5, material: {restitution: 0.5, friction: 0.5}}\n"
-      "  - window: {center_W_m: [0, 3, 1.5], width_m: 3, height_m: 3, thickness_m: 0.05, opening_width_m: 1, opening_height_m: 1, material: {restitution: 0.5, friction: 0.5}}\n",
+      "  - box: {center_W_m: [-4, 3, 1], half_extents_m: [0.3, 0.3, 1], material: {restitution: "
+      "0.5, friction: 0.5}}\n"
+      "  - cylinder: {center_W_m: [4.5, 3, 1.5], radius_m: 0.1, half_height_m: 1.5, material: "
+      "{restitution: 0.5, friction: 0.5}}\n"
+      "  - window: {center_W_m: [0, 3, 1.5], width_m: 3, height_m: 3, thickness_m: 0.05, "
+      "opening_width_m: 1, opening_height_m: 1, material: {restitution: 0.5, friction: 0.5}}\n",
       "room.yaml");
   return room;
 }
@@ -55,7 +58,8 @@ void CheckLoaded(const config::SwarmConfig& c) {
   Require((c.geofence_min_W_m.array() < c.geofence_max_W_m.array()).all(), "geofence min < max");
   Require(c.verdict.missed_ticks_max >= 0 && c.verdict.missed_ticks_max <= 1000000000, "verdict");
   Require(c.verdict.lost_samples_max >= 0 && c.verdict.lost_samples_max <= 1000000000, "verdict");
-  Require(c.verdict.recorder_restarts_max >= 0 && c.verdict.recorder_restarts_max <= 100, "verdict");
+  Require(c.verdict.recorder_restarts_max >= 0 && c.verdict.recorder_restarts_max <= 100,
+          "verdict");
   Require(!c.vehicles.empty(), "at least one vehicle");
   std::set<int> ids;
   for (const config::VehicleEntry& v : c.vehicles) {
@@ -102,7 +106,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int loaded = fuzz::LoadOrRefuse("fuzz.yaml", [&] {
     const config::SwarmConfig c = config::ParseSwarmConfig(text, "fuzz.yaml", "/fuzz");
     CheckLoaded(c);
-    Require(SameSwarm(c, config::ParseSwarmConfig(text, "fuzz.yaml", "/fuzz")), "same bytes, same swarm");
+    Require(SameSwarm(c, config::ParseSwarmConfig(text, "fuzz.yaml", "/fuzz")),
+            "same bytes, same swarm");
     // The check's refusals are ConfigErrors naming the swarm file too.
     physics::CheckSwarmAgainstWorld(c, Room());
   });

@@ -43,7 +43,8 @@ void CheckLoaded(const physics::WorldConfig& c) {
   Require(c.obstacle_where.size() ==
               c.planes.size() + c.boxes.size() + c.cylinders.size() + c.windows.size(),
           "a place for every obstacle");
-  for (const auto& at : c.obstacle_where) Require(at.rfind("fuzz.yaml:", 0) == 0, "place names the file");
+  for (const auto& at : c.obstacle_where)
+    Require(at.rfind("fuzz.yaml:", 0) == 0, "place names the file");
   if (c.has_room)
     Require(FiniteIn(c.room_min_W_m, -1e4, 1e4) && FiniteIn(c.room_max_W_m, -1e4, 1e4) &&
                 (c.room_min_W_m.array() < c.room_max_W_m.array()).all(),

@@ -35,7 +35,8 @@ config::SwarmConfig Swarm(const std::string& start) {
       "vehicles:\n"
       "  - id: 1\n"
       "    start: {p_W_m: [0, 0, 1.2]}\n"
-      "  - {id: 2, start: {p_W_m: " + start + "}}\n",
+      "  - {id: 2, start: {p_W_m: " +
+          start + "}}\n",
       "s.yaml", ".");
 }
 
@@ -48,8 +49,8 @@ std::string Problems(const std::string& start) {
 
 TEST(SwarmCheck, EveryShippedSwarmFitsItsWorld) {
   int checked = 0;
-  for (const char* dir : {"deploy/swarms", "tests/scenarios", "tests/bridge/node",
-                          "tests/bridge/natnet/swarms"}) {
+  for (const char* dir :
+       {"deploy/swarms", "tests/scenarios", "tests/bridge/node", "tests/bridge/natnet/swarms"}) {
     for (const auto& entry : fs::directory_iterator(kSource + "/" + dir)) {
       if (entry.path().extension() != ".yaml") continue;
       config::SwarmConfig swarm;
