@@ -10,17 +10,26 @@ target_compile_definitions(config_swarm_config_test PRIVATE
 # tests/config/fuzz builds them with libFuzzer (.ci/run fuzzes for a bounded
 # time).
 set(fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+# Mutations per seed: a few seconds in release; a fifth under the sanitizers,
+# whose allocator makes each YAML parse some 30x slower.
+if(SBLIMP_SANITIZE)
+  set(swarm_mutations 60)
+  set(world_mutations 200)
+else()
+  set(swarm_mutations 300)
+  set(world_mutations 1000)
+endif()
 add_executable(config_swarm_fuzz_replay swarm_config_fuzz.cpp config_fuzz_replay.cpp)
 target_link_libraries(config_swarm_fuzz_replay PRIVATE sblimp::config sblimp::physics sblimp::link
   sblimp_warnings)
 add_test(NAME config_swarm_fuzz_replay
-         COMMAND config_swarm_fuzz_replay swarm 300 ${PROJECT_SOURCE_DIR}/deploy/swarms
+         COMMAND config_swarm_fuzz_replay swarm ${swarm_mutations} ${PROJECT_SOURCE_DIR}/deploy/swarms
                  ${PROJECT_SOURCE_DIR}/tests/scenarios ${PROJECT_SOURCE_DIR}/tests/bridge/node
                  ${PROJECT_SOURCE_DIR}/tests/bridge/natnet/swarms
                  ${PROJECT_SOURCE_DIR}/tests/physics/sim/misfit ${fuzz_corpus}/swarm)
 add_executable(config_world_fuzz_replay world_config_fuzz.cpp config_fuzz_replay.cpp)
 target_link_libraries(config_world_fuzz_replay PRIVATE sblimp::physics sblimp_warnings)
 add_test(NAME config_world_fuzz_replay
-         COMMAND config_world_fuzz_replay world 1000 ${PROJECT_SOURCE_DIR}/deploy/worlds
+         COMMAND config_world_fuzz_replay world ${world_mutations} ${PROJECT_SOURCE_DIR}/deploy/worlds
                  ${fuzz_corpus}/world)
 set_tests_properties(config_swarm_fuzz_replay config_world_fuzz_replay PROPERTIES LABELS unit)

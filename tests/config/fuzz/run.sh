@@ -11,7 +11,11 @@ root="$(cd "$(dirname "$0")/../../.." && pwd)"
 build="$root/build/fuzz-config"
 cxx="$(command -v clang++-14 || command -v clang++)"
 
-cmake -S "$root/tests/config/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
+# ccache when present: the loaders' sources are most of core, config and physics.
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$root/tests/config/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" \
+  "${launcher[@]}" >/dev/null
 cmake --build "$build" --target swarm_config_fuzz world_config_fuzz
 
 # The corpus libFuzzer grows (build/, not committed), seeded from the source tree.
