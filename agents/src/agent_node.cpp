@@ -320,7 +320,9 @@ struct AgentNode::Impl {
                  core::Status::Ok());
       }
     if (sim_statuses.take(sim_status_buffer) > 0)
-      for (const sblimp_SimStatus& st : sim_status_buffer) clock.SetRate(st.real_time_factor);
+      for (std::size_t i = 0; i < sim_status_buffer.size(); ++i)
+        if (world_lock.FromWorld(sim_statuses.handle(), sim_status_buffer.info(i).publication_handle))
+          clock.SetRate(sim_status_buffer[i].real_time_factor);
   }
 
   // The swarm file's order (stamp_ns < 0: no sender to answer) or a live one.

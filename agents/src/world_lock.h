@@ -13,6 +13,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
+#include <mutex>
 
 #include "sblimp/dds/reader.h"
 
@@ -46,9 +48,23 @@ class WorldLock {
       if (dds::MatchedWriterParticipant(reader, world, &old)) return Foreign(writer);
     }
     if (!world_.compare_exchange_strong(world, writer)) return Foreign(writer);
+    {
+      std::lock_guard<std::mutex> lock(participant_mutex_);
+      world_participant_ = participant;
+    }
     if (world == 0) return Verdict::kWorld;
     changes_.fetch_add(1);
     return Verdict::kNewWorld;
+  }
+
+  /// True when `writer`, seen on `reader` (e.g. SimStatus), belongs to the
+  /// world's participant: only the world says how fast world time runs.
+  bool FromWorld(dds_entity_t reader, dds_instance_handle_t writer) const {
+    if (world_.load() == 0) return false;
+    dds_guid_t participant{};
+    if (!dds::MatchedWriterParticipant(reader, writer, &participant)) return false;
+    std::lock_guard<std::mutex> lock(participant_mutex_);
+    return std::memcmp(&participant, &world_participant_, sizeof participant) == 0;
   }
 
   /// True once per hand-over to a new world since the last call.
@@ -68,6 +84,8 @@ class WorldLock {
   std::atomic<dds_instance_handle_t> foreign_{0};       // for the log, taken by the main loop
   std::atomic<dds_instance_handle_t> last_foreign_{0};  // logged once per writer in a row
   std::atomic<int> changes_{0};
+  mutable std::mutex participant_mutex_;
+  dds_guid_t world_participant_{};  // of the world's tick writer
 };
 
 }  // namespace sblimp::agents
