@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "../idl/dds_test_support.h"
+#include "fake_world.h"
 #include "sblimp/agents/agent_node.h"
 #include "sblimp/dds/dds.h"
 #include "sblimp/dds/domain_claim.h"
@@ -24,6 +25,7 @@ namespace {
 
 using dds::testing::TestDomain;
 using dds::testing::WaitUntil;
+using testing::FakeWorld;
 
 enum Offset : int { kStartOffset = 0, kTwoWorldsOffset = 1, kNewWorldOffset = 2 };
 
@@ -81,40 +83,13 @@ TEST(AgentStart, AnnouncesReadyOnlyOnceTheWorldCanHearItsAnswers) {
   run.join();
 }
 
-// A world as the agent sees it: SensorTick out, RotorCommand in.
-struct FakeWorld {
-  FakeWorld(dds_domainid_t domain, std::uint16_t id, dds::RunMode mode)
-      : participant(domain),
-        tick_topic(participant),
-        command_topic(participant),
-        pub(participant, dds::VehiclePartition(id)),
-        sub(participant, dds::kAllPartitions),
-        ticks(pub, tick_topic, dds::TopicQos<sblimp_SensorTick>(mode)),
-        commands(sub, command_topic, dds::TopicQos<sblimp_RotorCommand>(mode)) {}
-  void Tick(std::uint16_t id, std::uint64_t k) {
-    sblimp_SensorTick t{};
-    t.vehicle_id = id;
-    t.tick_index = k;
-    t.t_ns = static_cast<std::int64_t>(k) * 10'000'000;
-    t.dt_ns = 10'000'000;
-    ticks.write(t);
-  }
-  dds::Participant participant;
-  dds::Topic<sblimp_SensorTick> tick_topic;
-  dds::Topic<sblimp_RotorCommand> command_topic;
-  dds::Publisher pub;
-  dds::Subscriber sub;
-  dds::Writer<sblimp_SensorTick> ticks;
-  dds::Reader<sblimp_RotorCommand> commands;
-};
-
 TEST(AgentStart, TicksFromASecondWorldAreRefusedAndCountedWhileTheFirstFliesOn) {
   AgentOptions options =
       AgentOptionsFromFiles(std::string(SBLIMP_SWARMS_DIR) + "/empty_one.yaml", 1);
   options.mode = dds::RunMode::kLockstep;
   const std::uint16_t id = options.vehicle_id;
   const dds_domainid_t domain = TestDomain(kTwoWorldsOffset);
-  FakeWorld first(domain, id, options.mode), second(domain, id, options.mode);
+  FakeWorld first(domain, id), second(domain, id);
   dds::Participant agent_side(domain);
   AgentNode agent(agent_side, options);
   ASSERT_TRUE(WaitUntil([&] {
@@ -127,26 +102,19 @@ TEST(AgentStart, TicksFromASecondWorldAreRefusedAndCountedWhileTheFirstFliesOn) 
     summary = agent.Run(stop);
     ended = true;
   });
-  dds::SampleBuffer<sblimp_RotorCommand> answers(16);
-  auto answered = [&](dds::Reader<sblimp_RotorCommand>& commands, std::uint64_t k) {
-    bool seen = false;
-    while (commands.take(answers) > 0)
-      for (const sblimp_RotorCommand& c : answers) seen = seen || c.tick == k;
-    return seen;
-  };
-  first.Tick(id, 0);
-  EXPECT_TRUE(WaitUntil([&] { return answered(first.commands, 0); }))
+  first.Tick(0);
+  EXPECT_TRUE(WaitUntil([&] { return first.Answered(0); }))
       << "the first world's tick not served";
-  second.Tick(id, 7);
-  first.Tick(id, 1);
-  EXPECT_TRUE(WaitUntil([&] { return answered(first.commands, 1); }))
+  second.Tick(7);
+  first.Tick(1);
+  EXPECT_TRUE(WaitUntil([&] { return first.Answered(1); }))
       << "the first world stopped being served after a second world's tick";
   EXPECT_FALSE(ended.load()) << "a second world's tick took the agent down";
   stop = true;
   run.join();
   EXPECT_EQ(summary.rejections.foreign_writer, 1u);
   EXPECT_EQ(summary.ticks, 2u);
-  EXPECT_FALSE(answered(second.commands, 7)) << "a second world's tick was served";
+  EXPECT_FALSE(second.Answered(7)) << "a second world's tick was served";
 }
 
 TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
@@ -155,7 +123,7 @@ TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
   options.mode = dds::RunMode::kLockstep;
   const std::uint16_t id = options.vehicle_id;
   const dds_domainid_t domain = TestDomain(kNewWorldOffset);
-  std::optional<FakeWorld> first(std::in_place, domain, id, options.mode);
+  std::optional<FakeWorld> first(std::in_place, domain, id);
   dds::Participant agent_side(domain);
   AgentNode agent(agent_side, options);
   ASSERT_TRUE(WaitUntil([&] {
@@ -166,22 +134,15 @@ TEST(AgentStart, AWorldThatIsGoneHandsOverToTheNext) {
     (void)agent.Run(stop);
     ended = true;
   });
-  dds::SampleBuffer<sblimp_RotorCommand> answers(16);
-  auto answered = [&](dds::Reader<sblimp_RotorCommand>& commands, std::uint64_t k) {
-    bool seen = false;
-    while (commands.take(answers) > 0)
-      for (const sblimp_RotorCommand& c : answers) seen = seen || c.tick == k;
-    return seen;
-  };
-  first->Tick(id, 0);
-  EXPECT_TRUE(WaitUntil([&] { return answered(first->commands, 0); }));
+  first->Tick(0);
+  EXPECT_TRUE(WaitUntil([&] { return first->Answered(0); }));
   first.reset();  // the world ends
-  FakeWorld next(domain, id, options.mode);
+  FakeWorld next(domain, id);
   ASSERT_TRUE(WaitUntil([&] {
     return next.ticks.matched_readers() == 1 && next.commands.matched_writers() == 1;
   }));
-  next.Tick(id, 1);
-  EXPECT_TRUE(WaitUntil([&] { return answered(next.commands, 1); })) << "the new world not served";
+  next.Tick(1);
+  EXPECT_TRUE(WaitUntil([&] { return next.Answered(1); })) << "the new world not served";
   EXPECT_FALSE(ended.load()) << "refused a world that came after the last one ended";
   stop = true;
   run.join();
