@@ -1,8 +1,10 @@
 // Packet -> Message. Dispatch on port, channel and the first byte; each
-// layout checks its exact length before reading, then its field values.
-// Strictness is deliberate: whatever decodes re-encodes to the same bytes
-// (crtp_fuzz checks it), so a decoded packet is always one cflib or the
-// firmware could have sent.
+// layout checks its length before reading, then its field values.
+// Uplink layouts (what cflib sends) must match exactly: whatever decodes
+// re-encodes to the same bytes (crtp_fuzz checks it). Downlink replies are
+// read as cflib reads them: their fields must all be there, and bytes after
+// them are ignored where cflib ignores them (IgnoresTrailingBytes), because
+// the firmware sends such bytes: its version reply is `00` and a 4-byte int.
 
 #include <cmath>
 #include <initializer_list>
@@ -54,6 +56,16 @@ bool ReadBool(Reader& r, bool* out) {
   *out = b == 1;
   return true;
 }
+
+// At least n payload bytes: a downlink reply whose fields are the first n
+// bytes. cflib reads those and ignores whatever follows (platformservice.py
+// reads data[1] of a 5-byte version reply; toc.py unpacks payload[:6]), so
+// a longer reply from the firmware is taken; a shorter one is not.
+#define SBLIMP_CRTP_AT_LEAST(packet, n, what)                                         \
+  do {                                                                                \
+    if ((packet).size() < (n))                                                        \
+      return Err(ErrorCode::kTooShort, what ": payload too short for its layout");    \
+  } while (0)
 
 #define SBLIMP_CRTP_BOOL(reader, field, what)                                  \
   do {                                                                         \
@@ -433,19 +445,19 @@ Result<Message> DecodeSupervisor(const Packet& p, Direction dir) {
       return Err(ErrorCode::kUnknownType,
                  "supervisor info reply: only the bitfield (0x8C) is decoded");
     }
-    SBLIMP_CRTP_SIZE(p, 3, "supervisor_state");
+    SBLIMP_CRTP_AT_LEAST(p, 3, "supervisor_state");
     return Message{SupervisorState{r.u16()}};
   }
   switch (cmd) {
     case 0x81: {
-      SBLIMP_CRTP_SIZE(p, 3, "arming_reply");
+      SBLIMP_CRTP_AT_LEAST(p, 3, "arming_reply");
       ArmingReply m;
       SBLIMP_CRTP_BOOL(r, m.success, "arming_reply");
       SBLIMP_CRTP_BOOL(r, m.is_armed, "arming_reply");
       return Message{m};
     }
     case 0x82: {
-      SBLIMP_CRTP_SIZE(p, 3, "crash_recovery_reply");
+      SBLIMP_CRTP_AT_LEAST(p, 3, "crash_recovery_reply");
       CrashRecoveryReply m;
       SBLIMP_CRTP_BOOL(r, m.success, "crash_recovery_reply");
       SBLIMP_CRTP_BOOL(r, m.recovered, "crash_recovery_reply");
@@ -543,7 +555,7 @@ Result<Message> DecodeLog(const Packet& p, Direction dir) {
   if (ch == 1) {
     if (cmd < 2 || cmd > 8)
       return Err(ErrorCode::kUnknownType, "log_control_reply: unknown command");
-    SBLIMP_CRTP_SIZE(p, 3, "log_control_reply");
+    SBLIMP_CRTP_AT_LEAST(p, 3, "log_control_reply");
     LogControlReply m;
     m.command = cmd;
     m.block_id = r.u8();
@@ -551,10 +563,8 @@ Result<Message> DecodeLog(const Packet& p, Direction dir) {
     return Message{m};
   }
   if (cmd == 3) {
-    if (p.size() != 9) {
-      return Err(p.size() < 9 ? ErrorCode::kTooShort : ErrorCode::kTooLong,
-                 "log_toc_info_reply: bad TOC reply, must be 9 bytes");
-    }
+    if (p.size() < 9)
+      return Err(ErrorCode::kTooShort, "log_toc_info_reply: bad TOC reply, under 9 bytes");
     LogTocInfo m;
     m.count = r.u16();
     m.crc = r.u32();
@@ -581,9 +591,8 @@ Result<Message> DecodeLog(const Packet& p, Direction dir) {
                  "log_toc_item_reply: bad TOC reply, group and name not two NUL-terminated "
                  "printable names");
     }
-    if (names.end != p.size()) {
-      return Err(ErrorCode::kBadToc, "log_toc_item_reply: bad TOC reply, bytes after the name");
-    }
+    // Bytes after the name's NUL are ignored, as cflib's LogTocElement does
+    // (it splits on NUL and keeps the first two strings).
     m.group = names.group;
     m.name = names.name;
     return Message{m};
@@ -661,9 +670,9 @@ Result<Message> DecodeParam(const Packet& p, Direction dir) {
       if (p.empty()) return Err(ErrorCode::kTooShort, "param toc reply: no command byte");
       r.u8();
       if (p[0] == 3) {
-        if (p.size() != 7) {
-          return Err(p.size() < 7 ? ErrorCode::kTooShort : ErrorCode::kTooLong,
-                     "param_toc_info_reply: bad TOC reply, must be 7 bytes");
+        if (p.size() < 7) {
+          return Err(ErrorCode::kTooShort,
+                     "param_toc_info_reply: bad TOC reply, under 7 bytes");
         }
         ParamTocInfo m;
         m.count = r.u16();
@@ -690,10 +699,7 @@ Result<Message> DecodeParam(const Packet& p, Direction dir) {
                      "param_toc_item_reply: bad TOC reply, group and name not two NUL-terminated "
                      "printable names");
         }
-        if (names.end != p.size()) {
-          return Err(ErrorCode::kBadToc,
-                     "param_toc_item_reply: bad TOC reply, bytes after the name");
-        }
+        // Bytes after the name's NUL are ignored (cflib's ParamTocElement).
         m.group = names.group;
         m.name = names.name;
         return Message{m};
@@ -736,9 +742,9 @@ Result<Message> DecodeParam(const Packet& p, Direction dir) {
             ErrorCode::kBadValue,
             "param_set_by_name_reply: group and name not two NUL-terminated printable names");
       }
-      if (names.end + 1 != p.size()) {
-        return Err(names.end >= p.size() ? ErrorCode::kTooShort : ErrorCode::kTooLong,
-                   "param_set_by_name_reply: not exactly one errno byte after the names");
+      if (names.end >= p.size()) {
+        return Err(ErrorCode::kTooShort,
+                   "param_set_by_name_reply: no errno byte after the names");
       }
       ParamSetByNameReply m;
       m.group = names.group;
@@ -764,7 +770,9 @@ Result<Message> DecodePlatform(const Packet& p, Direction dir) {
     SBLIMP_CRTP_SIZE(p, 1, "protocol_version");
     return Message{ProtocolVersionRequest{}};
   }
-  SBLIMP_CRTP_SIZE(p, 2, "protocol_version_reply");
+  // The firmware writes an int (4 bytes LE) after the command byte, payload
+  // size 5 (platformservice.c); cflib reads data[1] only.
+  SBLIMP_CRTP_AT_LEAST(p, 2, "protocol_version_reply");
   return Message{ProtocolVersionReply{p[1]}};
 }
 

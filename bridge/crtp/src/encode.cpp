@@ -627,11 +627,13 @@ Result<Packet> Enc(const ProtocolVersionRequest&, std::uint8_t) {
   return p;
 }
 
+// As the firmware answers (platformservice.c): the command byte, then the
+// version as a 4-byte little-endian int, payload size 5.
 Result<Packet> Enc(const ProtocolVersionReply& m, std::uint8_t) {
   Packet p = Down(Port::kPlatform, 1);
   Writer w(p);
   w.u8(0);
-  w.u8(m.version);
+  w.u32(m.version);
   return p;
 }
 

@@ -90,6 +90,19 @@ Direction DirectionOf(const Message& message) {
                     message);
 }
 
+bool IgnoresTrailingBytes(const Message& message) {
+  return std::holds_alternative<ProtocolVersionReply>(message) ||
+         std::holds_alternative<LogTocInfo>(message) ||
+         std::holds_alternative<LogTocItem>(message) ||
+         std::holds_alternative<LogControlReply>(message) ||
+         std::holds_alternative<ParamTocInfo>(message) ||
+         std::holds_alternative<ParamTocItem>(message) ||
+         std::holds_alternative<ParamSetByNameReply>(message) ||
+         std::holds_alternative<SupervisorState>(message) ||
+         std::holds_alternative<ArmingReply>(message) ||
+         std::holds_alternative<CrashRecoveryReply>(message);
+}
+
 std::size_t LogTypeSize(std::uint8_t type_nibble) {
   switch (type_nibble) {
     case 1:  // uint8

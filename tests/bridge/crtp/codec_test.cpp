@@ -282,6 +282,21 @@ TEST(FirmwareReplies, ParamSetByNameReply) {
   EXPECT_EQ(r.error_code, 0);
 }
 
+// platformservice.c: `*(int*)&p->data[1] = CRTP_PROTOCOL_VERSION; p->size = 5;`
+// The SITL firmware (protocol 7) sends exactly these bytes; cflib reads
+// data[1] only.
+TEST(FirmwareReplies, ProtocolVersionAsTheFirmwareSendsIt) {
+  const auto v = Decode(P(0xDD, "0007000000"), Direction::kFromCrazyflie);
+  ASSERT_TRUE(v.ok()) << v.error().reason;
+  EXPECT_TRUE((*v == Message{ProtocolVersionReply{7}}));
+  EXPECT_EQ(MustEncode(ProtocolVersionReply{7}).header() & kHeaderMask, 0xD1);
+  const Packet back = MustEncode(ProtocolVersionReply{7});
+  ASSERT_EQ(back.size(), 5u);
+  EXPECT_EQ(back[0], 0);
+  EXPECT_EQ(back[1], 7);
+  EXPECT_EQ(back[2] | back[3] | back[4], 0);
+}
+
 TEST(FirmwareReplies, ProtocolVersionAndSupervisor) {
   const auto v = Decode(P(0xD1, "000c"), Direction::kFromCrazyflie);
   ASSERT_TRUE(v.ok());

@@ -6,7 +6,13 @@
 //   - a refusal always carries a code and a reason;
 //   - whatever decodes re-encodes to the same bytes (link bits aside) at one
 //     of the protocol versions that selects its type, and decoding that
-//     packet again gives the same message.
+//     packet again gives the same message;
+//   - except a downlink reply of a kind that IgnoresTrailingBytes() (read as
+//     cflib reads it: fields first, the rest ignored): it re-encodes to its
+//     canonical packet on the same port and channel, which decodes to the
+//     same message, and the packet was no shorter than that canonical one
+//     unless its kind is the version reply (canonical: the firmware's 5
+//     bytes; cflib needs 2).
 // Built with libFuzzer by tests/bridge/crtp/fuzz (CI runs it for a bounded
 // time) and, with a replay main, as the bridge_crtp_fuzz_replay unit test.
 
@@ -14,6 +20,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <variant>
 
 #include "sblimp/crtp/codec.h"
 
@@ -50,6 +57,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!again.ok() || !(*again == *message)) Fail();
     }
   }
-  if (!same) Fail();
+  if (!same) {
+    if (dir != Direction::kFromCrazyflie || !IgnoresTrailingBytes(*message)) Fail();
+    const auto back = Encode(*message);
+    if (!back.ok() || (back->header() & kHeaderMask) != (packet->header() & kHeaderMask)) Fail();
+    if (back->size() > packet->size() && !std::holds_alternative<ProtocolVersionReply>(*message))
+      Fail();
+    const auto again = Decode(*back, dir);
+    if (!again.ok() || !(*again == *message)) Fail();
+  }
   return 0;
 }

@@ -218,13 +218,18 @@ TEST(BadTocReply, LogItemEmptyOrUnprintableName) {
               kDown, ErrorCode::kBadToc);  // not ASCII
 }
 
-TEST(BadTocReply, LogItemBytesAfterTheName) {
-  ExpectError(P(0x50,
-                "022a0007"
-                "737400"
-                "7800"
-                "41"),
-              kDown, ErrorCode::kBadToc);
+// cflib's LogTocElement splits on NUL and keeps the first two strings, so
+// bytes after the name are not an error (the firmware's own replies end at
+// the name; a longer one must still connect).
+TEST(LongerReply, LogItemBytesAfterTheNameAreIgnored) {
+  const auto m = Decode(P(0x50,
+                          "022a0007"
+                          "737400"
+                          "7800"
+                          "41"),
+                        kDown);
+  ASSERT_TRUE(m.ok()) << m.error().reason;
+  EXPECT_EQ(std::get<LogTocItem>(*m).name.view(), "x");
 }
 
 TEST(BadTocReply, LogItemTypeNotALogType) {
@@ -245,11 +250,19 @@ TEST(BadTocReply, ItemIndexOutOfRange) {
   ExpectError(P(0x20, "02"), kDown, ErrorCode::kTocIndexOutOfRange);
 }
 
-TEST(BadTocReply, InfoOfTheWrongLength) {
+TEST(BadTocReply, InfoTooShort) {
   ExpectError(P(0x50, "03fa017856341210"), kDown, ErrorCode::kTooShort);
-  ExpectError(P(0x50, "03fa0178563412108000"), kDown, ErrorCode::kTooLong);
   ExpectError(P(0x20, "03fa01785634"), kDown, ErrorCode::kTooShort);
-  ExpectError(P(0x20, "03fa017856341200"), kDown, ErrorCode::kTooLong);
+}
+
+// cflib's toc.py unpacks the info's fields from the front and ignores the rest.
+TEST(LongerReply, TocInfoBytesAfterTheFieldsAreIgnored) {
+  const auto log = Decode(P(0x50, "03fa0178563412108000"), kDown);
+  ASSERT_TRUE(log.ok()) << log.error().reason;
+  EXPECT_TRUE((*log == Message{LogTocInfo{0x01FA, 0x12345678, 16, 128}}));
+  const auto param = Decode(P(0x20, "03fa017856341200"), kDown);
+  ASSERT_TRUE(param.ok()) << param.error().reason;
+  EXPECT_TRUE((*param == Message{ParamTocInfo{0x01FA, 0x12345678}}));
 }
 
 TEST(BadTocReply, ParamItemMetadataNotAParamType) {
@@ -287,17 +300,29 @@ TEST(BadReply, ParamReadReplies) {
   ExpectError(P(0x22, "0102"), kDown, ErrorCode::kTooShort);
 }
 
-TEST(BadReply, ControlReplyLength) {
+TEST(BadReply, ControlReplyTooShort) {
   ExpectError(P(0x51, "0601"), kDown, ErrorCode::kTooShort);
-  ExpectError(P(0x51, "06011100"), kDown, ErrorCode::kTooLong);
+}
+
+// cflib's log.py reads cmd, id and errno and ignores the rest.
+TEST(LongerReply, ControlReplyBytesAfterTheFieldsAreIgnored) {
+  const auto m = Decode(P(0x51, "06011100"), kDown);
+  ASSERT_TRUE(m.ok()) << m.error().reason;
+  EXPECT_TRUE((*m == Message{LogControlReply{6, 1, 17}}));
+}
+
+TEST(BadReply, ProtocolVersionReplyWithoutTheVersion) {
+  ExpectError(P(0xD1, "00"), kDown, ErrorCode::kTooShort);
 }
 
 // --- exhaustive sweep -------------------------------------------------------------
 
 // For every header, every length 0..30 and a few fill patterns, in both
 // directions: decoding either refuses with a reason or gives a message that
-// re-encodes to the same bytes at some protocol version. (The fuzzer explores
-// the same property with arbitrary bytes.)
+// re-encodes to the same bytes at some protocol version, or (a downlink reply
+// read as cflib reads it, IgnoresTrailingBytes) to its canonical packet,
+// which decodes to the same message. (The fuzzer explores the same property
+// with arbitrary bytes.)
 TEST(Sweep, EveryHeaderAndLengthRefusesOrRoundTrips) {
   const std::uint8_t fills[] = {0x00, 0x01, 0x3F, 0x80, 0xFF};
   int decoded = 0;
@@ -326,6 +351,12 @@ TEST(Sweep, EveryHeaderAndLengthRefusesOrRoundTrips) {
                   std::equal(p.data(), p.data() + p.size(), back->data())) {
                 same = true;
               }
+            }
+            if (!same && dir == kDown && IgnoresTrailingBytes(*m)) {
+              const auto back = Encode(*m);
+              ASSERT_TRUE(back.ok());
+              const auto again = Decode(*back, dir);
+              same = again.ok() && *again == *m;
             }
             EXPECT_TRUE(same) << "header " << h << " size " << n << " decoded as " << KindName(*m);
           }

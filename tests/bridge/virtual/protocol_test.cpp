@@ -29,6 +29,20 @@ TEST(VirtualCrazyflieProtocol, VersionProbeReportsConfiguredVersion) {
   EXPECT_EQ(Down<crtp::ProtocolVersionReply>(Ask(&old, crtp::ProtocolVersionRequest{})).version, 8);
 }
 
+// platformservice.c answers `00` then the version as a 4-byte int (payload
+// size 5); a double that answered 2 bytes agreed with a decoder that never
+// connected to a real Crazyflie.
+TEST(VirtualCrazyflieProtocol, VersionReplyHasTheFirmwaresFiveBytes) {
+  VirtualCrazyflie cf;
+  const auto reply = Ask(&cf, crtp::ProtocolVersionRequest{});
+  ASSERT_EQ(reply.size(), 5u);
+  EXPECT_EQ(reply[0], 0);
+  EXPECT_EQ(reply[1], 12);
+  EXPECT_EQ(reply[2], 0);
+  EXPECT_EQ(reply[3], 0);
+  EXPECT_EQ(reply[4], 0);
+}
+
 TEST(VirtualCrazyflieProtocol, InvalidParamsNameTheField) {
   VirtualCrazyflieParams p;
   p.protocol_version = 3;

@@ -26,8 +26,15 @@
 ///   port/channel/type, bool bytes other than 0/1, non-finite floats, TOC
 ///   replies without NUL-terminated printable names or with bad types, and
 ///   the firmware's "index out of range" TOC answer (kTocIndexOutOfRange).
-///   Decoding is strict enough that re-encoding a decoded packet (at a
-///   protocol version that has its type) gives back the same bytes.
+///   Uplink decoding is strict enough that re-encoding a decoded packet (at
+///   a protocol version that has its type) gives back the same bytes.
+///   Downlink replies are read as cflib reads them: every field must be
+///   there (shorter is kTooShort), and for the kinds IgnoresTrailingBytes()
+///   names, bytes after the fields are ignored, as cflib ignores them; the
+///   firmware sends such bytes (its protocol version reply is `00` then a
+///   4-byte int). Re-encoding those gives the canonical packet, which
+///   decodes to the same message. The version reply is encoded as the
+///   firmware writes it (5 bytes).
 /// - Neither function allocates or reads past packet.size().
 ///
 /// Reference: /work/shared/reference/crtp.md and the sources it cites.
@@ -58,6 +65,15 @@ Result<Message> Decode(const Packet& packet, Direction direction);
 
 /// The direction a message travels (NullPacket and SafelinkEnable: uplink).
 Direction DirectionOf(const Message& message);
+
+/// True for the downlink replies whose decoder reads its fields and ignores
+/// any bytes after them, as cflib does: protocol_version_reply,
+/// log_toc_info_reply, log_toc_item_reply (after the name's NUL),
+/// log_control_reply, param_toc_info_reply, param_toc_item_reply,
+/// param_set_by_name_reply, supervisor_state, arming_reply,
+/// crash_recovery_reply. (Param values and log records carry their own
+/// length; every uplink layout is exact.)
+bool IgnoresTrailingBytes(const Message& message);
 
 /// The message's kind, named after cflib's call where there is one:
 /// "velocity_world", "extpose", "takeoff", "log_create_block", ...
