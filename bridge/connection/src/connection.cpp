@@ -987,7 +987,13 @@ Connection::Connection(ConnectionOptions options, std::unique_ptr<link::CrtpLink
   impl_->initial_link = std::move(link);
 }
 
-Connection::~Connection() = default;
+// cflib's close_link sends a stop setpoint before it closes; a client that
+// just goes quiet leaves the motors at their last command until the
+// firmware's 500 ms / 2 s watchdog. So no Connection lets go of an open link
+// without one, whatever path destroys it (end of run, signal, exception).
+Connection::~Connection() {
+  if (impl_ && impl_->link) StopMotors();
+}
 
 Connection::LinkFactory Connection::FactoryFor(link::LinkUri uri) {
   return [uri = std::move(uri)] { return link::OpenLink(uri); };
@@ -1026,6 +1032,17 @@ bool Connection::SendSetpoint(const crtp::Message& m, std::int64_t now_ns,
 }
 
 void Connection::ClearSetpoint() { impl_->setpoint_valid = false; }
+
+bool Connection::StopMotors() {
+  Impl& d = *impl_;
+  d.setpoint_valid = false;
+  if (!d.link) return false;
+  // Generic commander type 0 is the same packet at every protocol version.
+  const auto enc = crtp::Encode(crtp::Stop{}, d.Version());
+  const bool ok = enc.ok() && d.SendPacket(enc.value());
+  if (ok) ++d.st.counters.stops_sent;
+  return ok;
+}
 
 bool Connection::SendNow(const crtp::Message& m) {
   Impl& d = *impl_;

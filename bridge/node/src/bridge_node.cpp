@@ -218,6 +218,9 @@ struct VehicleRoute {
   std::int64_t last_estop_ns = 0;
   std::int64_t next_status_ns = 0;
   std::int64_t last_setpoint_ns = 0;  // anything through SendSetpoint, steady
+  std::int64_t last_agent_ns = 0;     // last agent setpoint forwarded (or stop for its intent), steady
+  bool silence_stopped = false;       // a silence stop went out on this connection, this silence
+  bool was_connected = false;
   bool broadcast_poses = false;       // a radio vehicle with `mocap: packed`
   std::optional<connection::State> last_state;  // logged once per change
   std::string last_reason;
@@ -393,6 +396,16 @@ struct BridgeNode::Impl {
       const bool new_setpoint = box.velocity || box.full_state;
       if (new_setpoint && connected) ForwardSetpoint(r, box, now_ns);
     }
+    // The agent gone (no setpoint for setpoint_valid_ms), or a link regained
+    // while it is: motors off now, once, not at the firmware's watchdog.
+    if (connected && !r.was_connected) r.silence_stopped = false;
+    r.was_connected = connected;
+    const std::int64_t valid_ns = static_cast<std::int64_t>(options.setpoint_valid_ms) * 1'000'000;
+    if (connected && !estop && !r.silence_stopped &&
+        (r.last_agent_ns == 0 || now_ns - r.last_agent_ns >= valid_ns)) {
+      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, 0)) ++r.summary.silence_stops;
+      r.silence_stopped = true;
+    }
     if (connected && !estop && r.last_setpoint_ns == 0) r.last_setpoint_ns = now_ns;
     if (connected && !estop &&
         now_ns - r.last_setpoint_ns >= static_cast<std::int64_t>(options.idle_stop_every_ms) * 1'000'000) {
@@ -483,6 +496,8 @@ struct BridgeNode::Impl {
     // The agent is alive (it wrote a setpoint); what it wants depends on
     // its supervisor: motors off unless it flies.
     r.last_setpoint_ns = now_ns;
+    r.last_agent_ns = now_ns;
+    r.silence_stopped = false;
     if (r.intent && *r.intent != AgentIntent::kFly) {
       if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.stops;
       return;
@@ -513,7 +528,14 @@ struct BridgeNode::Impl {
       g.wake.wait_for(lock, std::chrono::milliseconds(1), [&] { return g.dirty || stop_threads.load(); });
       g.dirty = false;
     }
-    for (const std::size_t i : g.vehicles) vehicles[i]->conn->ClearSetpoint();
+    // Letting go: motors off first, as cflib's close_link does.
+    for (const std::size_t i : g.vehicles) {
+      VehicleRoute& r = *vehicles[i];
+      if (r.conn->state() == connection::State::kConnected && r.conn->StopMotors())
+        ++r.summary.exit_stops;
+      else
+        r.conn->ClearSetpoint();
+    }
   }
 
   BridgeOptions options;
@@ -661,6 +683,7 @@ std::string BridgeRunSummary::Json() const {
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
       << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops
+      << ", \"silence_stops\": " << v.silence_stops << ", \"exit_stops\": " << v.exit_stops
       << ", \"poses_forwarded\": " << v.poses_forwarded
       << ", \"poses_untracked\": " << v.poses_untracked
       << ", \"poses_superseded\": " << v.poses_superseded << ", \"imu\": " << v.imu

@@ -56,9 +56,8 @@ struct Rig {
     node = std::make_unique<BridgeNode>(participant, o);
     runner = std::thread([this] { summary = node->Run(stop); });
     clock = std::thread([this] {  // the firmware's world: 100 Hz steps in wall time
-      std::int64_t t = 0;
       while (!stop.load()) {
-        firmware.Step(t += 10'000'000);
+        firmware.Step(sim_ns += 10'000'000);
         std::this_thread::sleep_for(10ms);
       }
     });
@@ -104,6 +103,7 @@ struct Rig {
   dds::Writer<sblimp_EmergencyStop> estops;
   std::unique_ptr<BridgeNode> node;
   std::atomic<bool> stop{false};
+  std::atomic<std::int64_t> sim_ns{0};  // the firmware's time, advanced by the clock thread
   BridgeRunSummary summary;
   std::thread runner, clock;
 };
@@ -169,6 +169,51 @@ TEST(BridgeNode, SwarmEmergencyStopLatchesTheFirmware) {
   const BridgeRunSummary s = rig.Finish();
   EXPECT_GE(s.vehicles[0].emergency_stops, 1u);
   EXPECT_LE(s.vehicles[0].setpoints_forwarded, 1u);
+}
+
+// cflib's close_link sends a stop setpoint before it closes; so does the
+// bridge when its run ends (SIGINT and SIGTERM end it the same way).
+TEST(BridgeNode, TheEndOfARunStopsTheMotors) {
+  Rig rig(5);
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);
+  bool flying = false;
+  for (int i = 0; i < 200 && !flying; ++i) {  // keep the agent alive until it flies
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+    flying = rig.Stage() == virtual_cf::Stage::kFlying;
+  }
+  ASSERT_TRUE(flying);
+  rig.Setpoint(0.05);
+  const BridgeRunSummary s = rig.Finish();
+  EXPECT_EQ(s.vehicles[0].exit_stops, 1u);
+  // The clock thread is gone: step the firmware here, 10 ms at a time, for
+  // less than its 500 ms setpoint watchdog, so only the stop can stop it.
+  bool stopped = false;
+  for (int i = 0; i < 20 && !stopped; ++i) {
+    rig.firmware.Step(rig.sim_ns += 10'000'000);
+    stopped = rig.Stage() == virtual_cf::Stage::kStopped;
+  }
+  EXPECT_TRUE(stopped);
+}
+
+// The agent gone: its last setpoint is re-sent for setpoint_valid_ms, then
+// a stop goes out at once instead of waiting for the firmware's watchdog.
+TEST(BridgeNode, AnAgentGoneSilentGetsAStop) {
+  Rig rig(6);
+  ASSERT_TRUE(rig.Connected());
+  std::this_thread::sleep_for(300ms);
+  bool flying = false;
+  for (int i = 0; i < 200 && !flying; ++i) {
+    rig.Setpoint(0.05);
+    std::this_thread::sleep_for(10ms);
+    flying = rig.Stage() == virtual_cf::Stage::kFlying;
+  }
+  ASSERT_TRUE(flying);
+  EXPECT_TRUE(Eventually([&] { return rig.Stage() == virtual_cf::Stage::kStopped; }));
+  const BridgeRunSummary s = rig.Finish();
+  // One at connect (no agent yet), one when it fell silent.
+  EXPECT_GE(s.vehicles[0].silence_stops, 2u);
 }
 
 TEST(BridgeNode, ReconnectsWhenTheCrazyflieComesBack) {

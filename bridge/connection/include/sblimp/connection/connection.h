@@ -179,6 +179,7 @@ struct ConnectionCounters {
   std::uint64_t setpoint_resends = 0;   ///< re-sends by Poll while valid
   std::uint64_t setpoints_rejected = 0; ///< SendSetpoint/SendNow refused (encode error, no link)
   std::uint64_t sent_now = 0;           ///< SendNow / SendEmergencyStop packets
+  std::uint64_t stops_sent = 0;         ///< StopMotors packets (the destructor's included)
   std::uint64_t keepalives = 0;         ///< null packets
   std::uint64_t pings = 0;              ///< version requests sent because the downlink was quiet
   std::uint64_t log_packets = 0;        ///< LogData records decoded into samples
@@ -270,6 +271,12 @@ class Connection {
   bool SendSetpoint(const crtp::Message& m, std::int64_t now_ns, std::int64_t valid_for_ns);
   /// Stops re-sending the current setpoint.
   void ClearSetpoint();
+  /// Motors off before letting go, as cflib's close_link does: clears the
+  /// setpoint and sends one stop setpoint (generic commander type 0, `7C 00`)
+  /// now. False when no link is open or the send failed. The destructor
+  /// calls it when a link is open, so every way out of the process that
+  /// unwinds (end of run, SIGINT/SIGTERM, an exception) stops the motors.
+  bool StopMotors();
   /// Sends once, immediately (extpose, packed broadcasts, estop, ...).
   bool SendNow(const crtp::Message& m);
   /// Emergency stop for this firmware: supervisor port 9 (protocol >= 12) or

@@ -120,6 +120,11 @@ struct BridgeVehicleSummary {
   std::uint64_t setpoints_rejected = 0;   ///< non-finite or not encodable
   std::uint64_t stops = 0, emergency_stops = 0;
   std::uint64_t idle_stops = 0;  ///< Stops sent to hold off the firmware's idle power-off
+  /// Stops sent because no agent setpoint came for setpoint_valid_ms (the
+  /// agent gone, or a link regained while it is): once per silence and
+  /// connection, so the motors stop now rather than at the firmware's watchdog.
+  std::uint64_t silence_stops = 0;
+  std::uint64_t exit_stops = 0;  ///< Stops sent as Run ended (cflib's close_link does the same)
   std::uint64_t poses_forwarded = 0, poses_untracked = 0;
   /// Poses replaced by a newer one before the link thread sent them: only
   /// the newest goes up (mocap faster than the link thread's pass).
@@ -157,8 +162,11 @@ class BridgeNode {
   BridgeNode& operator=(const BridgeNode&) = delete;
 
   /// Runs the link threads until `stop` (checked every 20 ms) or
-  /// duration_s of wall time (< 0: no end), then stops every vehicle's
-  /// setpoint re-sends and joins the threads.
+  /// duration_s of wall time (< 0: no end), then sends every connected
+  /// vehicle a stop setpoint (as cflib's close_link does), stops the
+  /// setpoint re-sends and joins the threads. (Destroying the node without
+  /// Run, or through an exception, still stops each open link's motors:
+  /// connection::Connection's destructor does.)
   BridgeRunSummary Run(const std::atomic<bool>& stop, double duration_s = -1);
 
   /// A snapshot of vehicle i's connection, from any thread.
