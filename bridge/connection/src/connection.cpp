@@ -15,6 +15,8 @@ namespace sblimp::connection {
 namespace {
 
 constexpr std::int64_t kNsPerMs = 1000000;
+/// Echo probe period on a link without acks (UDP), ms: two per 1 s quality window.
+constexpr std::int64_t kEchoProbePeriod_ms = 500;
 constexpr std::uint8_t kEexist = 17;
 constexpr std::uint8_t kMinProtocol = 4;  // log and param V2 commands
 
@@ -221,6 +223,8 @@ struct Connection::Impl {
   std::int64_t reconnect_at_ns = 0;
   std::int64_t backoff_ns = 0;
   std::int64_t last_uplink_ns = 0;
+  std::int64_t last_echo_probe_ns = 0;
+  bool link_has_acks = true;  // the current link's medium acks (radio), per its counters
   std::int64_t last_downlink_ns = 0;
   std::int64_t last_log_ns = 0;  // the last log record, or kConnected's start
   bool ping_outstanding = false;
@@ -371,11 +375,15 @@ struct Connection::Impl {
     ping_outstanding = false;
     snap_have = false;
     st.link.ack_rate = -1;
+    st.link.ack_source = AckSource::kNone;
+    st.link.echo_rtt_s = -1;
+    st.link.tx_packets_per_s = st.link.rx_packets_per_s = 0;
     st.link.retries_last_s = 0;
   }
 
   void Adopt(std::unique_ptr<link::CrtpLink> l) {
     link = std::move(l);
+    link_has_acks = link->counters().has_acks;
     ResetPerConnection();
     st.uri = link->uri();
     last_downlink_ns = now_ns;
@@ -890,7 +898,26 @@ struct Connection::Impl {
     const std::uint64_t d_att = c.attempts - snap.attempts;
     const std::uint64_t d_ack = c.acked - snap.acked;
     const std::uint64_t d_sent = c.packets_sent - snap.packets_sent;
-    st.link.ack_rate = d_att == 0 ? -1.0 : static_cast<double>(d_ack) / static_cast<double>(d_att);
+    const double window_s = static_cast<double>(now_ns - snap_ns) * 1e-9;
+    st.link.tx_packets_per_s = static_cast<double>(d_sent) / window_s;
+    st.link.rx_packets_per_s =
+        static_cast<double>(c.packets_received - snap.packets_received) / window_s;
+    if (c.has_acks) {
+      st.link.ack_source = AckSource::kRadioAcks;
+      st.link.ack_rate =
+          d_att == 0 ? -1.0 : static_cast<double>(d_ack) / static_cast<double>(d_att);
+    } else {
+      // No acks (UDP): the share of null packets echoed, once the peer has
+      // shown it echoes at all (CrazySim's plugin does; a bare firmware or a
+      // double may not, and then nothing is known: -1, not a made-up 1).
+      const std::uint64_t d_req = c.echo_requests - snap.echo_requests;
+      const std::uint64_t d_rep = c.echo_replies - snap.echo_replies;
+      const bool echoes = c.echo_replies > 0 && d_req > 0;
+      st.link.ack_source = echoes ? AckSource::kNullEchoes : AckSource::kNone;
+      st.link.ack_rate =
+          echoes ? std::min(1.0, static_cast<double>(d_rep) / static_cast<double>(d_req)) : -1.0;
+    }
+    st.link.echo_rtt_s = c.echo_rtt_s;
     st.link.retries_last_s = d_att >= d_sent ? d_att - d_sent : 0;
     snap_ns = now_ns;
     snap = c;
@@ -960,6 +987,14 @@ struct Connection::Impl {
     }
     if (link && now_ns - last_uplink_ns >= static_cast<std::int64_t>(opt.keepalive_ms) * kNsPerMs) {
       ++st.counters.keepalives;
+      last_echo_probe_ns = now_ns;
+      SendMessage(crtp::NullPacket{});
+    } else if (link && !link_has_acks &&
+               now_ns - last_echo_probe_ns >= kEchoProbePeriod_ms * kNsPerMs) {
+      // No acks on this medium: a null packet twice a second, whose echo
+      // is the link quality measure (even while setpoints keep it busy).
+      ++st.counters.echo_probes;
+      last_echo_probe_ns = now_ns;
       SendMessage(crtp::NullPacket{});
     }
     UpdateQuality();

@@ -106,6 +106,18 @@ std::vector<std::string> CheckLinkHealth(const std::string& name, const LinkCoun
   const std::uint64_t failures = delta(before.send_failures, after.send_failures);
   if (attempts == 0) {
     warnings.push_back(name + ": no transmissions in the window (link not driven)");
+  } else if (!after.has_acks) {
+    // UDP: no acks to count; the null-packet echoes, when the peer echoes.
+    const std::uint64_t requests = delta(before.echo_requests, after.echo_requests);
+    const std::uint64_t replies = delta(before.echo_replies, after.echo_replies);
+    if (after.echo_replies > 0 && requests > 0) {
+      const double rate = std::min(1.0, static_cast<double>(replies) / static_cast<double>(requests));
+      if (rate < limits.min_ack_rate) {
+        warnings.push_back(name + ": echo rate " + Num(rate) + " (" + std::to_string(replies) +
+                           " of " + std::to_string(requests) + " null packets) < " +
+                           Num(limits.min_ack_rate));
+      }
+    }
   } else {
     const double rate = static_cast<double>(acked) / static_cast<double>(attempts);
     if (rate < limits.min_ack_rate) {

@@ -16,6 +16,14 @@
 
 namespace sblimp::link {
 
+namespace {
+std::int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
 UdpTransport::UdpTransport(const UdpUri& uri) : uri_(ToString(LinkUri{uri})) {
   sockaddr_in peer{};
   if (!ResolveUdp(uri, false, &peer, &error_)) return;
@@ -49,6 +57,10 @@ UdpTransport::UdpTransport(UdpTransport&& o) noexcept
       sent_(o.sent_),
       received_(o.received_),
       rejected_(o.rejected_),
+      echo_requests_(o.echo_requests_),
+      echo_replies_(o.echo_replies_),
+      echo_sent_ns_(o.echo_sent_ns_),
+      echo_rtt_s_(o.echo_rtt_s_),
       peer_addr_(o.peer_addr_),
       peer_port_(o.peer_port_) {}
 
@@ -61,6 +73,10 @@ UdpTransport& UdpTransport::operator=(UdpTransport&& o) noexcept {
     sent_ = o.sent_;
     received_ = o.received_;
     rejected_ = o.rejected_;
+    echo_requests_ = o.echo_requests_;
+    echo_replies_ = o.echo_replies_;
+    echo_sent_ns_ = o.echo_sent_ns_;
+    echo_rtt_s_ = o.echo_rtt_s_;
     peer_addr_ = o.peer_addr_;
     peer_port_ = o.peer_port_;
   }
@@ -79,6 +95,10 @@ UdpTransport::Outcome UdpTransport::Send(const crtp::Packet& packet) {
       ::sendto(fd_, bytes, n, 0, reinterpret_cast<const sockaddr*>(&peer), sizeof peer);
   if (sent != static_cast<ssize_t>(n)) return Outcome::kError;
   ++sent_;
+  if (packet.is_null() && packet.empty()) {
+    ++echo_requests_;
+    if (echo_sent_ns_ < 0) echo_sent_ns_ = SteadyNs();
+  }
   return Outcome::kOk;
 }
 
@@ -113,6 +133,14 @@ UdpTransport::Outcome UdpTransport::Receive(crtp::Packet* packet, int timeout_ms
       ++rejected_;
       continue;
     }
+    if (parsed->is_null() && parsed->empty()) {  // the plugin's echo of our `FF`
+      ++echo_replies_;
+      if (echo_sent_ns_ >= 0) {
+        echo_rtt_s_ = static_cast<double>(SteadyNs() - echo_sent_ns_) * 1e-9;
+        echo_sent_ns_ = -1;
+      }
+      continue;
+    }
     *packet = parsed.value();
     ++received_;
     return Outcome::kOk;
@@ -121,7 +149,12 @@ UdpTransport::Outcome UdpTransport::Receive(crtp::Packet* packet, int timeout_ms
 
 LinkCounters UdpTransport::counters() const {
   LinkCounters c;
-  c.packets_sent = c.attempts = c.acked = sent_;
+  c.packets_sent = c.attempts = sent_;
+  c.acked = 0;  // no acks over UDP: nothing is known to have arrived
+  c.has_acks = false;
+  c.echo_requests = echo_requests_;
+  c.echo_replies = echo_replies_;
+  c.echo_rtt_s = echo_rtt_s_;
   c.packets_received = received_;
   c.rejected = rejected_;
   return c;

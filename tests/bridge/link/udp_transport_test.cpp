@@ -86,6 +86,38 @@ TEST(UdpTransport, ReceivesTheReplyAndDropsWhatIsNotAPacket) {
   EXPECT_EQ(link.rejected(), 3u);
 }
 
+// No acks over UDP: a datagram sent is not a datagram delivered. What it can
+// count is the null packets CrazySim's plugin echoes.
+TEST(UdpTransport, CountsNoAcksButTheEchoesOfNullPackets) {
+  Peer cf;
+  UdpTransport link(Loopback(cf.port));
+  ASSERT_TRUE(link.ok());
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_EQ(link.Send(crtp::Packet(0xFF)), UdpTransport::Outcome::kOk);
+    ASSERT_EQ(cf.Receive(), std::vector<std::uint8_t>{0xFF});
+  }
+  const std::vector<std::uint8_t> setpoint = {0x7C, 0x00};
+  ASSERT_EQ(link.Send(crtp::Packet::FromBytes(setpoint.data(), setpoint.size()).value()),
+            UdpTransport::Outcome::kOk);
+  const sockaddr_in bridge = cf.last_sender;
+  cf.SendTo(bridge, {0xFF});  // three of the four nulls echoed
+  cf.SendTo(bridge, {0xFF});
+  cf.SendTo(bridge, {0xFF});
+  cf.SendTo(bridge, {0xD1, 0x00, 0x07, 0x00, 0x00, 0x00});  // then a real reply
+  crtp::Packet got;
+  ASSERT_EQ(link.Receive(&got, 2000), UdpTransport::Outcome::kOk);
+  EXPECT_EQ(got.header(), 0xD1);  // the echoes are counted, not returned
+  const LinkCounters c = link.counters();
+  EXPECT_FALSE(c.has_acks);
+  EXPECT_EQ(c.packets_sent, 5u);
+  EXPECT_EQ(c.acked, 0u);
+  EXPECT_EQ(c.echo_requests, 4u);
+  EXPECT_EQ(c.echo_replies, 3u);
+  EXPECT_GE(c.echo_rtt_s, 0.0);
+  EXPECT_LT(c.echo_rtt_s, 30.0);
+  EXPECT_EQ(c.packets_received, 1u);
+}
+
 TEST(UdpTransport, TimesOutWhenNothingArrives) {
   Peer cf;
   UdpTransport link(Loopback(cf.port));

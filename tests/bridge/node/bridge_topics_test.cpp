@@ -134,6 +134,14 @@ TEST(BridgeTopics, LinkStatusReportsAckRateAndLatency) {
   ToLinkStatus(1, 9, s, &out);
   EXPECT_FALSE(out.link_up);
   EXPECT_EQ(out.ack_rate, 0);
+  // UDP with a peer that does not echo: not measurable, said as -1, not 1.
+  s.state = connection::State::kConnected;
+  s.link.ack_rate = -1;
+  s.link.rtt_s = -1;
+  s.link.echo_rtt_s = 0.0007;
+  ToLinkStatus(1, 9, s, &out);
+  EXPECT_EQ(out.ack_rate, -1);
+  EXPECT_DOUBLE_EQ(out.latency_s, 0.0007);
   s.uri = std::string(300, 'x');  // longer than the IDL bound: truncated, terminated
   ToLinkStatus(1, 9, s, &out);
   EXPECT_EQ(std::string(out.uri).size(), sizeof out.uri - 1);

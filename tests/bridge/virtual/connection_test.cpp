@@ -75,5 +75,59 @@ TEST(VirtualCrazyflieConnection, BridgeConnectsWritesParamsAndReceivesTelemetry)
   });
 }
 
+// Over UDP there are no acks: the link quality is the share of null packets
+// the peer echoes (CrazySim's plugin does; this server when asked to), and
+// -1, "not measurable", when the peer does not echo. Never a made-up 1.000.
+connection::Status RunConnected(VirtualCrazyflieServer& server, std::int64_t for_ns) {
+  connection::ConnectionOptions o;
+  o.toc_cache = false;
+  o.log_imu = o.log_battery = false;
+  connection::Connection c(o, connection::Connection::FactoryFor(
+                                  link::LinkUri{link::UdpUri{"127.0.0.1", server.port()}}));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto now = [&] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() -
+                                                                t0)
+        .count();
+  };
+  std::int64_t connected_ns = -1;
+  while (now() < 20 * kS && (connected_ns < 0 || now() < connected_ns + for_ns)) {
+    const std::int64_t t = now();
+    (void)server.Step(t);
+    c.Poll(t);
+    if (connected_ns < 0 && c.state() == connection::State::kConnected) {
+      connected_ns = t;
+      // Keep it busy: a setpoint re-sent every 100 ms leaves no idle time
+      // for keepalives, so only the echo probes measure the link.
+      EXPECT_TRUE(c.SendSetpoint(crtp::VelocityWorld{0, 0, 0, 0}, t, 60 * kS));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_GE(connected_ns, 0) << c.status().reason;
+  return c.status();
+}
+
+TEST(VirtualCrazyflieConnection, UdpLinkQualityIsTheNullEchoShare) {
+  VirtualCrazyflieServer echoing({"127.0.0.1", 0}, VirtualCrazyflieParams{}, true);
+  ASSERT_TRUE(echoing.ok()) << echoing.error();
+  const connection::Status st = RunConnected(echoing, 3 * kS);
+  EXPECT_EQ(st.link.ack_source, connection::AckSource::kNullEchoes);
+  EXPECT_GE(st.link.ack_rate, 0.5);  // loopback loses nothing; a busy machine may skew a window
+  EXPECT_LE(st.link.ack_rate, 1.0);
+  EXPECT_GE(st.link.echo_rtt_s, 0.0);
+  EXPECT_GT(st.link.tx_packets_per_s, 5.0);  // 10 setpoints/s at least
+  EXPECT_GT(st.counters.echo_probes, 2u);
+  EXPECT_EQ(st.link.counters.acked, 0u);
+}
+
+TEST(VirtualCrazyflieConnection, UdpLinkQualityIsUnknownWhenThePeerDoesNotEcho) {
+  VirtualCrazyflieServer silent({"127.0.0.1", 0});
+  ASSERT_TRUE(silent.ok()) << silent.error();
+  const connection::Status st = RunConnected(silent, 3 * kS);
+  EXPECT_EQ(st.link.ack_source, connection::AckSource::kNone);
+  EXPECT_EQ(st.link.ack_rate, -1.0);
+  EXPECT_GT(st.link.rx_packets_per_s, 5.0);  // the estimate blocks stream
+}
+
 }  // namespace
 }  // namespace sblimp::virtual_cf

@@ -29,7 +29,9 @@
 ///                BatterySample callbacks (called from inside Poll). The
 ///                setpoint given to SendSetpoint is re-sent every
 ///                setpoint_resend_ms while it is valid. When nothing was sent
-///                for keepalive_ms, a null packet goes out. When the downlink
+///                for keepalive_ms, a null packet goes out (on a link
+///                without acks, UDP, one also goes out every 500 ms: its
+///                echo measures the link). When the downlink
 ///                has been quiet for link_timeout_ms / 2, a protocol version
 ///                request goes out (a ping): its answer proves the peer
 ///                alive even with no log block running.
@@ -181,6 +183,7 @@ struct ConnectionCounters {
   std::uint64_t sent_now = 0;           ///< SendNow / SendEmergencyStop packets
   std::uint64_t stops_sent = 0;         ///< StopMotors packets (the destructor's included)
   std::uint64_t keepalives = 0;         ///< null packets
+  std::uint64_t echo_probes = 0;        ///< null packets sent on a link without acks to measure it
   std::uint64_t pings = 0;              ///< version requests sent because the downlink was quiet
   std::uint64_t log_packets = 0;        ///< LogData records decoded into samples
   std::uint64_t decode_errors = 0;      ///< downlink packets the codec (or a block layout) refused
@@ -193,10 +196,27 @@ struct ConnectionCounters {
   std::uint64_t log_stalls = 0;         ///< losses declared because log records stopped
 };
 
+/// What LinkQuality::ack_rate counts.
+enum class AckSource : std::uint8_t {
+  kNone,        ///< nothing measurable (ack_rate -1)
+  kRadioAcks,   ///< the radio's per-transmission acks
+  kNullEchoes,  ///< UDP: null packets the peer echoed (CrazySim's plugin does)
+};
+
 struct LinkQuality {
-  /// d(acked)/d(attempts) over the last full second of LinkCounters
-  /// snapshots; -1 before the link's first second or when nothing was sent.
+  /// Over the last full second of LinkCounters snapshots: a radio's
+  /// d(acked)/d(attempts); over UDP, which has no acks, the share of null
+  /// packets echoed (the Connection sends one every 500 ms there), once the
+  /// peer has echoed at all. -1 when it cannot be measured: before the
+  /// link's first second, nothing sent, or a UDP peer that never echoes.
   double ack_rate = -1;
+  AckSource ack_source = AckSource::kNone;
+  /// UDP: round trip of the last echoed null packet, s; -1 = none.
+  double echo_rtt_s = -1;
+  /// Uplink packets sent and downlink packets received per second, over
+  /// the same window (echoes not counted). 0 before the first second.
+  double tx_packets_per_s = 0;
+  double rx_packets_per_s = 0;
   std::uint64_t retries = 0;        ///< link resends (attempts - packets_sent), cumulative, this link
   std::uint64_t retries_last_s = 0; ///< of which in the last full second
   std::uint64_t send_failures = 0;  ///< this link

@@ -9,7 +9,8 @@
 /// - Send() hands one uplink packet to the medium. A radio link blocks until
 ///   the packet is acked or its retries are spent (kError then, counted);
 ///   any ack payload it brings back is queued for Receive(). UDP never
-///   blocks and never knows whether a datagram arrived.
+///   blocks and never knows whether a datagram arrived; an empty null packet
+///   it sends is echoed by CrazySim's plugin, which it counts (and times).
 /// - Receive() returns one downlink packet, waiting up to timeout_ms
 ///   (0: poll). A radio link polls the Crazyflie with null packets while it
 ///   waits (downlink data only rides on acks). Null packets and safelink
@@ -35,7 +36,16 @@ enum class LinkOutcome : std::uint8_t { kOk, kTimeout, kError };
 struct LinkCounters {
   std::uint64_t packets_sent = 0;      ///< uplink packets Send() accepted
   std::uint64_t attempts = 0;          ///< transmissions, first tries and resends (UDP: = sent)
-  std::uint64_t acked = 0;             ///< transmissions acked (UDP: = attempts)
+  std::uint64_t acked = 0;             ///< transmissions acked (UDP: 0, see has_acks)
+  /// The medium acks every transmission (a radio). UDP has no acks: acked
+  /// stays 0 and link quality comes from null-packet echoes instead.
+  bool has_acks = true;
+  /// UDP: empty null packets sent (`FF`), each of which CrazySim's plugin
+  /// echoes back; and the echoes received (never returned by Receive).
+  std::uint64_t echo_requests = 0;
+  std::uint64_t echo_replies = 0;
+  /// UDP: round trip of the last echoed null packet, s; -1 = none yet.
+  double echo_rtt_s = -1;
   std::uint64_t send_failures = 0;     ///< Send() gave up (retries spent, I/O error)
   std::uint64_t packets_received = 0;  ///< downlink packets returned by Receive()
   std::uint64_t rejected = 0;          ///< downlink dropped: malformed, duplicate, wrong peer

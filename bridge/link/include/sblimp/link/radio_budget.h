@@ -79,7 +79,8 @@ struct LinkHealthLimits {
 };
 
 /// Warnings for one link over a window: ack rate below the limit (from the
-/// differences of two counter snapshots), latency above it, Send() failures,
+/// differences of two counter snapshots; a link without acks, UDP, is held
+/// to its null-packet echo rate instead, when its peer echoes), latency above it, Send() failures,
 /// or no transmissions at all. Empty when healthy. `name` prefixes each
 /// warning (the link's URI).
 std::vector<std::string> CheckLinkHealth(const std::string& name, const LinkCounters& before,

@@ -8,6 +8,14 @@
 /// Send() writes one packet; Receive() waits up to a timeout for one. A
 /// datagram that is not a CRTP packet (empty, longer than 31 bytes) is
 /// dropped and counted, never returned. Move-only; closes its socket.
+///
+/// Link quality: with no acks, counters() says so (has_acks false, acked 0)
+/// instead of counting every datagram sent as delivered. What it can
+/// measure: CrazySim's plugin answers an empty null packet `FF` with `FF`,
+/// so each one sent is an echo request, each empty null packet from the
+/// peer an echo reply (counted, timed against the oldest request still
+/// unanswered, and not returned: it says the plugin is there, not the
+/// firmware).
 
 #include <cstdint>
 #include <string>
@@ -52,6 +60,9 @@ class UdpTransport final : public CrtpLink {
   std::string uri_;
   std::string error_;
   std::uint64_t sent_ = 0, received_ = 0, rejected_ = 0;
+  std::uint64_t echo_requests_ = 0, echo_replies_ = 0;
+  std::int64_t echo_sent_ns_ = -1;  // steady clock of the oldest unanswered echo request
+  double echo_rtt_s_ = -1;
   std::uint32_t peer_addr_ = 0;  // network order
   std::uint16_t peer_port_ = 0;  // network order
 };
