@@ -19,6 +19,9 @@ PACKAGES=(
   gnuplot-nox
   # fuzzing the CRTP decoder (libFuzzer)
   clang-14 libclang-rt-14-dev
+  # building the Crazyflie SITL firmware for tests/bridge/sitl: its build
+  # runs `python` (not python3) and the tick-type fix is applied with patch
+  python-is-python3 patch
 )
 
 missing=()

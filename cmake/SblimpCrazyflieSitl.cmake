@@ -1,0 +1,88 @@
+# The real Crazyflie firmware, built natively as software in the loop (SITL),
+# for the tests that check the bridge against it (tests/bridge/sitl).
+#
+# An external dependency, never code of this project: found at configure time
+# as archives (the firmware fork CrazySim uses, branch sitl-release at
+# 6a4d2d006ba3, and the FreeRTOS-Kernel V10.4.1 its vendor/FreeRTOS submodule
+# pins), unpacked and patched in the BUILD folder (the build writes version.c
+# into its source tree, so it never builds where the archives are), then built
+# as an ExternalProject. The result is the `cf2` program; its path is
+# SBLIMP_CF_SITL_BINARY ("" when the firmware is absent: its tests then skip,
+# saying why).
+#
+# Options (cache variables):
+#   SBLIMP_CF_SITL              ON (default) to build it when the archives are found
+#   SBLIMP_CF_SITL_DIR          folder holding the three files below; default
+#                               ../shared/vendor beside the source tree, when present
+#   SBLIMP_CF_SITL_ARCHIVE      crazyflie-firmware-sitl-6a4d2d00.tar.xz
+#   SBLIMP_CF_FREERTOS_ARCHIVE  FreeRTOS-Kernel-V10.4.1.tar.xz
+#   SBLIMP_CF_SITL_PATCH        crazyflie-firmware-sitl-ticktype.patch (one line:
+#                               stabilizer.c's lastWakeTime is TickType_t, else the
+#                               POSIX port's 64-bit ticks starve every other task)
+# Needs `python` (Debian: python-is-python3) and `patch`; deploy/install-deps.sh
+# installs both.
+
+option(SBLIMP_CF_SITL "Build the Crazyflie SITL firmware for tests/bridge/sitl when its archives are found" ON)
+
+set(_cf_default_dir "")
+get_filename_component(_cf_shared_vendor "${PROJECT_SOURCE_DIR}/../shared/vendor" ABSOLUTE)
+if(IS_DIRECTORY "${_cf_shared_vendor}")
+  set(_cf_default_dir "${_cf_shared_vendor}")
+endif()
+set(SBLIMP_CF_SITL_DIR "${_cf_default_dir}" CACHE PATH
+    "Folder with the Crazyflie SITL firmware archives (empty: none)")
+set(SBLIMP_CF_SITL_ARCHIVE "${SBLIMP_CF_SITL_DIR}/crazyflie-firmware-sitl-6a4d2d00.tar.xz" CACHE FILEPATH
+    "Crazyflie firmware (CrazySim's sitl-release fork) source archive")
+set(SBLIMP_CF_FREERTOS_ARCHIVE "${SBLIMP_CF_SITL_DIR}/FreeRTOS-Kernel-V10.4.1.tar.xz" CACHE FILEPATH
+    "FreeRTOS-Kernel source archive for the firmware's vendor/FreeRTOS")
+set(SBLIMP_CF_SITL_PATCH "${SBLIMP_CF_SITL_DIR}/crazyflie-firmware-sitl-ticktype.patch" CACHE FILEPATH
+    "Patch applied to the firmware (the POSIX port's tick type)")
+
+set(SBLIMP_CF_SITL_BINARY "")
+set(SBLIMP_CF_SITL_MISSING "")
+if(NOT SBLIMP_CF_SITL)
+  set(SBLIMP_CF_SITL_MISSING "SBLIMP_CF_SITL is OFF")
+elseif(NOT EXISTS "${SBLIMP_CF_SITL_ARCHIVE}" OR NOT EXISTS "${SBLIMP_CF_FREERTOS_ARCHIVE}"
+       OR NOT EXISTS "${SBLIMP_CF_SITL_PATCH}")
+  set(SBLIMP_CF_SITL_MISSING
+      "the firmware archives are not there (SBLIMP_CF_SITL_DIR='${SBLIMP_CF_SITL_DIR}')")
+else()
+  find_program(SBLIMP_CF_PYTHON NAMES python)
+  find_program(SBLIMP_CF_PATCH_PROGRAM NAMES patch)
+  if(NOT SBLIMP_CF_PYTHON)
+    set(SBLIMP_CF_SITL_MISSING "the firmware build runs `python`, which is not installed (Debian: python-is-python3)")
+  elseif(NOT SBLIMP_CF_PATCH_PROGRAM)
+    set(SBLIMP_CF_SITL_MISSING "`patch` is not installed")
+  endif()
+endif()
+
+if(SBLIMP_CF_SITL_MISSING)
+  message(STATUS "Crazyflie SITL firmware: not built, its tests will skip: ${SBLIMP_CF_SITL_MISSING}")
+  return()
+endif()
+
+include(ExternalProject)
+set(_cf_root "${CMAKE_BINARY_DIR}/_deps/crazyflie-sitl")
+set(_cf_src "${_cf_root}/firmware")
+set(_cf_bin "${_cf_root}/build")
+ExternalProject_Add(crazyflie_sitl
+  PREFIX "${_cf_root}"
+  URL "${SBLIMP_CF_SITL_ARCHIVE}"
+  DOWNLOAD_EXTRACT_TIMESTAMP ON
+  SOURCE_DIR "${_cf_src}"
+  BINARY_DIR "${_cf_bin}"
+  SOURCE_SUBDIR sitl_make
+  PATCH_COMMAND ${CMAKE_COMMAND}
+    "-DSRC=${_cf_src}"
+    "-DFREERTOS_ARCHIVE=${SBLIMP_CF_FREERTOS_ARCHIVE}"
+    "-DPATCH_FILE=${SBLIMP_CF_SITL_PATCH}"
+    "-DPATCH_PROGRAM=${SBLIMP_CF_PATCH_PROGRAM}"
+    -P "${CMAKE_CURRENT_LIST_DIR}/SblimpCrazyflieSitlPrepare.cmake"
+  CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER}
+  INSTALL_COMMAND ""
+  BUILD_BYPRODUCTS "${_cf_bin}/cf2"
+  LOG_CONFIGURE ON
+  LOG_BUILD ON
+  LOG_OUTPUT_ON_FAILURE ON)
+set(SBLIMP_CF_SITL_BINARY "${_cf_bin}/cf2")
+message(STATUS "Crazyflie SITL firmware: built from ${SBLIMP_CF_SITL_ARCHIVE} into ${_cf_bin}")
