@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <variant>
 #include <string>
 #include <thread>
 
@@ -157,6 +159,201 @@ TEST(SitlFirmware, BothTocsAreDownloadedCachedAndReused) {
   EXPECT_EQ(s.param_toc.items_requested, 0u);
   EXPECT_EQ(s.log_toc.crc, log_first.crc);
   EXPECT_EQ(s.param_toc.crc, param_first.crc);
+}
+
+// Connects with `o` and polls until connected; fails the test otherwise.
+#define SBLIMP_CONNECT(c)                                                                   \
+  ASSERT_TRUE(PollUntil((c), [&] { return (c).state() == State::kConnected; }, kConnectLimit)) \
+      << (c).status().reason
+
+TEST(SitlFirmware, LogBlocksStreamAndAMissingVariableDisablesOnlyItsBlock) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("blocks");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  Connection c(rig.Options(), Connection::FactoryFor(rig.uri()));
+  int imu = 0, estimates = 0;
+  connection::ImuSample last_imu;
+  c.set_imu_callback([&](const connection::ImuSample& s) {
+    ++imu;
+    last_imu = s;
+  });
+  c.set_estimate_callback([&](const connection::EstimateSample&) { ++estimates; });
+  SBLIMP_CONNECT(c);
+  PollUntil(c, [&] { return imu >= 100 && estimates >= 20; }, 30s);
+  const connection::Status s = c.status();
+  std::printf("imu records %d, estimates %d in the first seconds\n", imu, estimates);
+  EXPECT_GE(imu, 100);
+  EXPECT_GE(estimates, 20);
+  EXPECT_EQ(s.blocks_active, 3);  // imu, position, quaternion
+  bool battery_warned = false;
+  for (const auto& b : s.blocks) {
+    if (b.name == "battery") {
+      EXPECT_FALSE(b.active);
+      EXPECT_NE(b.reason.find("pm.vbat"), std::string::npos) << b.reason;
+    } else {
+      EXPECT_TRUE(b.active) << b.name << ": " << b.reason;
+    }
+  }
+  for (const auto& w : s.warnings) battery_warned |= w.find("pm.vbat") != std::string::npos;
+  EXPECT_TRUE(battery_warned) << "no warning names pm.vbat";
+  // The plugin feeds a level vehicle at rest: 1 g up, no rotation.
+  EXPECT_NEAR(last_imu.accel_g[2], 1.0f, 0.05f);
+  EXPECT_NEAR(last_imu.gyro_dps[0], 0.0f, 1.0f);
+  EXPECT_EQ(s.counters.decode_errors, 0u) << s.last_decode_error;
+}
+
+// Reads one param by id over a fresh link, as cflib's param.py does.
+std::optional<crtp::ParamValue> ReadParam(const link::LinkUri& uri, std::uint16_t id) {
+  link::UdpTransport l(std::get<link::UdpUri>(uri));
+  if (!l.ok()) return std::nullopt;
+  const auto req = crtp::Encode(crtp::ParamReadRequest{id}, 7);
+  if (!req.ok()) return std::nullopt;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    if (l.Send(req.value()) != link::LinkOutcome::kOk) return std::nullopt;
+    const auto end = std::chrono::steady_clock::now() + 200ms;
+    crtp::Packet p;
+    while (std::chrono::steady_clock::now() < end) {
+      if (l.Receive(&p, 20) != link::LinkOutcome::kOk) continue;
+      const auto m = crtp::Decode(p, crtp::Direction::kFromCrazyflie);
+      if (!m.ok()) continue;
+      if (const auto* r = std::get_if<crtp::ParamReadReply>(&m.value())) {
+        if (r->id == id && r->status == 0) return r->value;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(SitlFirmware, TheControllerParamIsWrittenAndReadBack) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("controller");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  ConnectionOptions o = rig.Options();
+  o.controller = 2;  // Mellinger in this fork (controller.h), as in upstream
+  std::uint16_t id = 0;
+  crtp::ParamType type = crtp::ParamType::kUint8;
+  {
+    Connection c(o, Connection::FactoryFor(rig.uri()));
+    SBLIMP_CONNECT(c);
+    const connection::Status s = c.status();
+    EXPECT_TRUE(s.warnings.empty() || s.warnings.size() == 1) << s.warnings.front();  // pm.vbat
+    const connection::TocItem* item = c.param_toc().Find("stabilizer.controller");
+    ASSERT_NE(item, nullptr);
+    id = item->id;
+    type = static_cast<crtp::ParamType>(item->type & 0x0F);
+  }
+  const auto value = ReadParam(rig.uri(), id);
+  ASSERT_TRUE(value.has_value()) << "no answer to the param read";
+  const auto v = crtp::ParamAsInt(type, *value);
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(v.value(), 2);
+}
+
+// Packets that carry a stop setpoint (generic commander type 0) to the firmware.
+bool IsStop(const TracedPacket& p) {
+  return p.leg == Leg::kToFirmware && p.bytes.size() == 2 && (p.bytes[0] & 0xF3) == 0x70 &&
+         p.bytes[1] == 0;
+}
+bool AllZero(const MotorSample& m) { return (m.pwm[0] | m.pwm[1] | m.pwm[2] | m.pwm[3]) == 0; }
+
+TEST(SitlFirmware, SetpointsAndExtposeAreTakenAndTheExitStopsTheMotorsAtOnce) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("setpoints");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  ConnectionOptions o = rig.Options();
+  o.log_imu = false;
+  auto c = std::make_unique<Connection>(o, Connection::FactoryFor(rig.uri()));
+  connection::EstimateSample est;
+  c->set_estimate_callback([&](const connection::EstimateSample& s) { est = s; });
+  SBLIMP_CONNECT(*c);
+  // A pose away from the origin at 50 Hz and a velocity setpoint re-sent
+  // while valid: the estimate must follow the pose, the motors must run.
+  const crtp::ExtPose pose{0.5f, -0.3f, 0.2f, 0, 0, 0, 1};
+  std::int64_t next_pose_ns = 0;
+  std::uint64_t poses = 0;
+  ASSERT_TRUE(c->SendSetpoint(crtp::VelocityWorld{0, 0, 0, 0}, SteadyNs(), 60'000 * kMs));
+  const bool followed = PollUntil(
+      *c,
+      [&] {
+        return est.has_position && std::fabs(est.p_m[0] - pose.x_m) < 0.05f &&
+               std::fabs(est.p_m[1] - pose.y_m) < 0.05f && std::fabs(est.p_m[2] - pose.z_m) < 0.05f;
+      },
+      30s,
+      [&](std::int64_t now) {
+        if (now >= next_pose_ns) {
+          next_pose_ns = now + 20 * kMs;
+          if (c->SendNow(pose)) ++poses;
+        }
+      });
+  EXPECT_TRUE(followed) << "estimate (" << est.p_m[0] << ", " << est.p_m[1] << ", " << est.p_m[2]
+                        << ") after " << poses << " poses";
+  // Keep it flying a little, then look at the motors.
+  PollUntil(*c, [] { return false; }, 1000ms, [&](std::int64_t now) {
+    if (now >= next_pose_ns) {
+      next_pose_ns = now + 20 * kMs;
+      if (c->SendNow(pose)) ++poses;
+    }
+  });
+  const MotorSample before = rig.plugin.last_motors();
+  EXPECT_GT(before.t_ns, 0) << "no motor packets";
+  EXPECT_FALSE(AllZero(before)) << "motors off while a velocity setpoint is valid";
+  const connection::Status s = c->status();
+  std::printf("setpoints sent %llu (+%llu re-sends), poses %llu; motors m1..m4 %u %u %u %u\n",
+              static_cast<unsigned long long>(s.counters.setpoints_sent),
+              static_cast<unsigned long long>(s.counters.setpoint_resends),
+              static_cast<unsigned long long>(poses), before.pwm[0], before.pwm[1], before.pwm[2],
+              before.pwm[3]);
+  EXPECT_EQ(s.counters.decode_errors, 0u) << s.last_decode_error;
+
+  // Letting go: the Connection's destructor sends cflib's stop.
+  const std::int64_t exit_ns = SteadyNs();
+  c.reset();
+  std::this_thread::sleep_for(1000ms);
+  const auto trace = rig.plugin.trace();
+  const auto motors = rig.plugin.motors();
+  std::int64_t stop_ns = -1;
+  for (const TracedPacket& p : trace)
+    if (p.t_ns >= exit_ns && IsStop(p)) {
+      stop_ns = p.t_ns;
+      break;
+    }
+  ASSERT_GE(stop_ns, 0) << "no stop setpoint reached the firmware after the exit";
+  std::int64_t off_ns = -1;
+  for (const MotorSample& m : motors)
+    if (m.t_ns >= stop_ns && AllZero(m)) {
+      off_ns = m.t_ns;
+      break;
+    }
+  ASSERT_GE(off_ns, 0) << "motors still on 1 s after the stop";
+  std::printf("exit to stop packet %.1f ms, stop to motors off %.1f ms\n",
+              static_cast<double>(stop_ns - exit_ns) * 1e-6,
+              static_cast<double>(off_ns - stop_ns) * 1e-6);
+  // The watchdog would take 2000 ms; the stop acts on the next control step.
+  EXPECT_LT(off_ns - exit_ns, 500 * kMs);
+}
+
+TEST(SitlFirmware, AFirmwareRestartIsDetectedAndReconnected) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("restart");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  ConnectionOptions o = rig.Options();
+  o.reconnect_backoff_ms = 200;
+  Connection c(o, Connection::FactoryFor(rig.uri()));
+  SBLIMP_CONNECT(c);
+  rig.Restart();
+  const std::int64_t t0 = SteadyNs();
+  ASSERT_TRUE(PollUntil(c, [&] { return c.status().counters.reconnects >= 1 &&
+                                        c.state() == State::kConnected; },
+                        kConnectLimit))
+      << c.status().reason;
+  const connection::Status s = c.status();
+  std::printf("restart to reconnected: %.2f s (log stalls %llu, TOCs from cache %d)\n",
+              static_cast<double>(SteadyNs() - t0) * 1e-9,
+              static_cast<unsigned long long>(s.counters.log_stalls), s.log_toc.from_cache ? 1 : 0);
+  EXPECT_EQ(rig.plugin.handshakes(), 2u);
+  EXPECT_TRUE(s.log_toc.from_cache);
+  EXPECT_EQ(s.blocks_active, 3);
+  EXPECT_EQ(s.counters.decode_errors, 0u) << s.last_decode_error;
 }
 
 }  // namespace
