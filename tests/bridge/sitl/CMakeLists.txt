@@ -6,12 +6,22 @@
 include(SblimpCrazyflieSitl)
 
 sblimp_add_gtest(NAME bridge_sitl_test SOURCES sitl_test.cpp sitl_plugin.cpp
-  LIBS sblimp::connection sblimp::crtp sblimp::link LABELS sitl)
+  LIBS sblimp::connection sblimp::crtp sblimp::link LABELS sitl DDS_DOMAIN 160)
 target_include_directories(bridge_sitl_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bridge_sitl_test PRIVATE
   SBLIMP_CF_SITL_BINARY="${SBLIMP_CF_SITL_BINARY}"
   SBLIMP_CF_SITL_MISSING="${SBLIMP_CF_SITL_MISSING}"
   SBLIMP_SITL_WORK="${CMAKE_CURRENT_BINARY_DIR}/work")
+# The whole real-vehicle chain (mocap, agent, bridge processes) needs DDS:
+# DDS domain 160 (160..169 belong to these tests).
+if(SBLIMP_WITH_DDS)
+  target_compile_definitions(bridge_sitl_test PRIVATE SBLIMP_SITL_CHAIN=1 SBLIMP_SITL_DOMAIN=160
+    SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SBLIMP_BRIDGE_PATH="$<TARGET_FILE:sblimp-bridge>"
+    SBLIMP_AGENT_PATH="$<TARGET_FILE:sblimp-agent>"
+    SBLIMP_MOCAP_PATH="$<TARGET_FILE:sblimp-mocap>")
+  add_dependencies(bridge_sitl_test sblimp-bridge sblimp-agent sblimp-mocap)
+endif()
 if(TARGET crazyflie_sitl)
   add_dependencies(bridge_sitl_test crazyflie_sitl)
 endif()

@@ -248,39 +248,46 @@ void SitlPlugin::ClearTrace() {
   motors_.clear();
 }
 
-FirmwareProcess::FirmwareProcess(std::string binary, std::uint16_t port, std::string log_path) {
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND,
                                    0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  const std::string port_text = std::to_string(port);
-  char* argv[] = {binary.data(), const_cast<char*>(port_text.c_str()),
-                  const_cast<char*>("127.0.0.1"), nullptr};
+  std::vector<char*> args;
+  for (std::string& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = ::posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv, environ);
+  const int rc = ::posix_spawn(&pid, argv.at(0).c_str(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    error_ = "posix_spawn " + binary + ": " + std::strerror(rc);
+    error_ = "posix_spawn " + argv.at(0) + ": " + std::strerror(rc);
     return;
   }
   pid_ = pid;
 }
 
-FirmwareProcess::~FirmwareProcess() { Stop(); }
+ChildProcess::~ChildProcess() { Stop(); }
 
-void FirmwareProcess::Stop() {
-  if (pid_ <= 0) return;
-  ::kill(pid_, SIGTERM);
-  for (int i = 0; i < 200; ++i) {  // 2 s
+int ChildProcess::Wait(int timeout_ms) {
+  if (pid_ <= 0) return -1;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  for (;;) {
     int status = 0;
     if (::waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      return;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     }
+    if (std::chrono::steady_clock::now() >= end) return -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+}
+
+void ChildProcess::Stop() {
+  if (pid_ <= 0) return;
+  ::kill(pid_, SIGTERM);
+  if (Wait(2000) != -1) return;
   ::kill(pid_, SIGKILL);
   int status = 0;
   ::waitpid(pid_, &status, 0);

@@ -111,21 +111,31 @@ class SitlPlugin {
   std::vector<MotorSample> motors_;
 };
 
-/// The firmware as a child process: `cf2 PORT 127.0.0.1`, its output to a
-/// log file. Stop() sends SIGTERM, then SIGKILL after 2 s.
-class FirmwareProcess {
+/// A child process, its stdout and stderr appended to a log file. Stop()
+/// sends SIGTERM, then SIGKILL after 2 s; the destructor stops it.
+class ChildProcess {
  public:
-  FirmwareProcess(std::string binary, std::uint16_t port, std::string log_path);
-  ~FirmwareProcess();
-  FirmwareProcess(const FirmwareProcess&) = delete;
-  FirmwareProcess& operator=(const FirmwareProcess&) = delete;
+  ChildProcess(std::vector<std::string> argv, const std::string& log_path);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
   bool running() const { return pid_ > 0; }
   const std::string& error() const { return error_; }
+  /// Waits up to timeout_ms for it to exit: its exit code, 128 + signal, or
+  /// -1 when it is still running (or never started).
+  int Wait(int timeout_ms);
   void Stop();
 
  private:
   int pid_ = -1;
   std::string error_;
+};
+
+/// The firmware: `cf2 PORT 127.0.0.1`.
+class FirmwareProcess : public ChildProcess {
+ public:
+  FirmwareProcess(const std::string& binary, std::uint16_t port, const std::string& log_path)
+      : ChildProcess({binary, std::to_string(port), "127.0.0.1"}, log_path) {}
 };
 
 }  // namespace sblimp::sitl

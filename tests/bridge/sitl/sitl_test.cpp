@@ -19,6 +19,7 @@
 #include <variant>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "sblimp/connection/connection.h"
 #include "sblimp/crtp/codec.h"
@@ -58,6 +59,28 @@ std::string WorkDir(const std::string& name) {
 // A plugin and one firmware process behind it.
 struct Rig {
   explicit Rig(const std::string& name) : dir(WorkDir(name)) { Start(); }
+  // Leaves the firmware's console text (CRTP port 0) in console.txt and, when
+  // the test failed or SBLIMP_SITL_TRACE is set, every packet in trace.txt.
+  ~Rig() {
+    firmware.reset();
+    const auto packets = plugin.trace();
+    if (std::FILE* f = std::fopen((dir + "/console.txt").c_str(), "w")) {
+      for (const TracedPacket& p : packets)
+        if (p.leg == Leg::kFromFirmware && p.bytes.size() > 1 && (p.bytes[0] & 0xF3) == 0x00)
+          std::fwrite(p.bytes.data() + 1, 1, p.bytes.size() - 1, f);
+      std::fclose(f);
+    }
+    if (!::testing::Test::HasFailure() && std::getenv("SBLIMP_SITL_TRACE") == nullptr) return;
+    if (std::FILE* f = std::fopen((dir + "/trace.txt").c_str(), "w")) {
+      const std::int64_t t0 = packets.empty() ? 0 : packets.front().t_ns;
+      for (const TracedPacket& p : packets) {
+        std::fprintf(f, "%10.4f %-14s", static_cast<double>(p.t_ns - t0) * 1e-9, ToString(p.leg));
+        for (std::uint8_t b : p.bytes) std::fprintf(f, " %02x", b);
+        std::fputc('\n', f);
+      }
+      std::fclose(f);
+    }
+  }
   void Start() {
     firmware = std::make_unique<FirmwareProcess>(SBLIMP_CF_SITL_BINARY, plugin.firmware_port(),
                                                  dir + "/cf2.log");
@@ -355,6 +378,122 @@ TEST(SitlFirmware, AFirmwareRestartIsDetectedAndReconnected) {
   EXPECT_EQ(s.blocks_active, 3);
   EXPECT_EQ(s.counters.decode_errors, 0u) << s.last_decode_error;
 }
+
+#ifdef SBLIMP_SITL_CHAIN
+// The number after "key": in a one-line JSON summary (first occurrence).
+double JsonNumber(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return NAN;
+  return std::atof(json.c_str() + at + key.size() + 4);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return "";
+  std::string text;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+// The real-vehicle chain as on a flying day, with the firmware instead of a
+// Crazyflie: sblimp-mocap replays a pose, sblimp-agent steps on its ticks in
+// real time, sblimp-bridge links the firmware; 25 s of it.
+TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("chain");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  const std::string swarm = rig.dir + "/swarm.yaml";
+  {
+    std::FILE* f = std::fopen(swarm.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f,
+                 "world: %s/deploy/worlds/empty.yaml\n"
+                 "geofence: {min_W_m: [-3, -3, -1], max_W_m: [3, 3, 3]}\n"
+                 "vehicles:\n"
+                 "  - id: 1\n"
+                 "    start: {p_W_m: [0.5, -0.3, 1], yaw_deg: 0}\n"
+                 "    mission: {circle: {center_W_m: [0, 0, 1], radius_m: 1, speed_mps: 0.1}}\n"
+                 "    hardware: {uri: \"udp://127.0.0.1:%u\", rigid_body: 1}\n",
+                 SBLIMP_SOURCE_DIR, static_cast<unsigned>(rig.plugin.client_port()));
+    std::fclose(f);
+  }
+  const std::string csv = rig.dir + "/pose.csv";
+  {
+    std::FILE* f = std::fopen(csv.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "t_s,rigid_body_id,x,y,z,qw,qx,qy,qz,tracking_valid\n");
+    for (int i = 0; i < 40 * 100; ++i) std::fprintf(f, "%.2f,1,0.5,-0.3,1,1,0,0,0,1\n", 0.01 * i);
+    std::fclose(f);
+  }
+  const std::string domain = std::to_string(SBLIMP_SITL_DOMAIN);
+  const std::string summary_path = rig.dir + "/bridge.json";
+  // The bridge's TOC cache under the run, not in the user's ~/.cache.
+  ::setenv("XDG_CACHE_HOME", (rig.dir + "/cache").c_str(), 1);
+  ChildProcess bridge({SBLIMP_BRIDGE_PATH, "--swarm", swarm, "--domain", domain, "--duration", "25",
+                       "--summary", summary_path},
+                      rig.dir + "/bridge.log");
+  ChildProcess agent({SBLIMP_AGENT_PATH, "--vehicle", "1", "--swarm", swarm, "--mode", "realtime",
+                      "--domain", domain, "--idle-exit", "10"},
+                     rig.dir + "/agent.log");
+  ChildProcess mocap({SBLIMP_MOCAP_PATH, "run", "--swarm", swarm, "--replay", csv, "--rate-hz",
+                      "100", "--up-axis", "z", "--mode", "realtime", "--domain", domain,
+                      "--duration", "30"},
+                     rig.dir + "/mocap.log");
+  ASSERT_TRUE(bridge.running() && agent.running() && mocap.running());
+  const int bridge_rc = bridge.Wait(120'000);
+  const std::int64_t bridge_exit_ns = SteadyNs();
+  EXPECT_EQ(bridge_rc, 0) << ReadFile(rig.dir + "/bridge.log");
+  std::this_thread::sleep_for(500ms);
+  mocap.Stop();
+  agent.Stop();
+  const std::string json = ReadFile(summary_path);
+  ASSERT_FALSE(json.empty()) << "no bridge summary; log:\n" << ReadFile(rig.dir + "/bridge.log");
+  std::printf("bridge summary: %s\n", json.c_str());
+  EXPECT_EQ(JsonNumber(json, "decode_errors"), 0);
+  EXPECT_EQ(JsonNumber(json, "protocol_version"), 7);
+  EXPECT_GE(JsonNumber(json, "connects"), 1);
+  EXPECT_GT(JsonNumber(json, "setpoints_forwarded"), 100);  // 20 s of agent ticks at least
+  EXPECT_GT(JsonNumber(json, "poses_forwarded"), 500);
+  EXPECT_GT(JsonNumber(json, "imu"), 500);        // Imu samples written to DDS
+  EXPECT_GT(JsonNumber(json, "estimates"), 100);  // OnboardEstimate samples
+  EXPECT_EQ(JsonNumber(json, "exit_stops"), 1);
+  // LinkStatus: over UDP the share of null packets the plugin echoed, not 1.000 by fiat.
+  EXPECT_GT(JsonNumber(json, "ack_rate"), 0.5);
+  EXPECT_LE(JsonNumber(json, "ack_rate"), 1.0);
+  // After the bridge's exit: the last packet it sent the firmware is the
+  // stop, and the motors are off at once, not at the 2 s watchdog.
+  const auto trace = rig.plugin.trace();
+  std::int64_t last_stop_ns = -1;
+  std::vector<const TracedPacket*> up;  // the bridge's packets to the firmware
+  for (const TracedPacket& p : trace) {
+    const bool sensor = p.bytes.size() > 1 && (p.bytes[0] >> 4) == 9;
+    if (p.leg == Leg::kToFirmware && p.bytes.size() > 1 && !sensor) up.push_back(&p);
+  }
+  ASSERT_FALSE(up.empty());
+  EXPECT_TRUE(IsStop(*up.back())) << "the bridge's last packet to the firmware is not a stop";
+  std::size_t first = up.size() - 1;  // the first of the trailing stops (Run's end, then the destructor's)
+  while (first > 0 && IsStop(*up[first - 1])) --first;
+  last_stop_ns = up[first]->t_ns;
+  MotorSample before_stop{}, off{};
+  for (const MotorSample& m : rig.plugin.motors()) {
+    if (m.t_ns < last_stop_ns) before_stop = m;
+    if (m.t_ns >= last_stop_ns && AllZero(m)) {
+      off = m;
+      break;
+    }
+  }
+  ASSERT_GT(off.t_ns, 0) << "motors still on after the bridge's last stop";
+  std::printf("motors before the exit stop %u %u %u %u; off %.1f ms after it\n",
+              before_stop.pwm[0], before_stop.pwm[1], before_stop.pwm[2], before_stop.pwm[3],
+              static_cast<double>(off.t_ns - last_stop_ns) * 1e-6);
+  EXPECT_FALSE(AllZero(before_stop)) << "the motors never ran: nothing for the stop to show";
+  EXPECT_LT(off.t_ns - last_stop_ns, 500 * kMs);
+  EXPECT_LT(last_stop_ns, bridge_exit_ns);
+}
+#endif  // SBLIMP_SITL_CHAIN
 
 }  // namespace
 }  // namespace sblimp::sitl
