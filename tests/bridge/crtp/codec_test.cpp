@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "crtp_test_util.h"
 #include "sblimp/crtp/quantize.h"
@@ -459,6 +460,72 @@ TEST(Kinds, NamesFollowCflib) {
   EXPECT_STREQ(KindName(HlStop{}), "hl_stop");
   EXPECT_EQ(DirectionOf(LogData{}), Direction::kFromCrazyflie);
   EXPECT_EQ(DirectionOf(Takeoff{}), Direction::kToCrazyflie);
+}
+
+}  // namespace
+}  // namespace sblimp::crtp
+
+namespace sblimp::crtp {
+namespace {
+
+// --- downlink bytes from a trace of the real firmware ------------------------
+// CrazySim's SITL fork (6a4d2d00, protocol 7) behind tests/bridge/sitl's
+// plugin, connected by the bridge: every packet below is one it sent,
+// header byte first as on the wire (its link bits are set: 0xDD, 0x5D, ...).
+
+Message FromFirmware(const char* header_and_payload_hex) {
+  const std::vector<std::uint8_t> bytes = testing::Bytes(header_and_payload_hex);
+  const auto p = Packet::FromBytes(bytes.data(), bytes.size());
+  EXPECT_TRUE(p.ok());
+  const auto m = Decode(p.value(), Direction::kFromCrazyflie);
+  EXPECT_TRUE(m.ok()) << header_and_payload_hex << ": " << m.error().reason;
+  return m.ok() ? m.value() : Message{NullPacket{}};
+}
+
+TEST(FirmwareTrace, ProtocolVersionReply) {
+  EXPECT_TRUE((FromFirmware("dd0007000000") == Message{ProtocolVersionReply{7}}));
+}
+
+TEST(FirmwareTrace, TocInfoReplies) {
+  // 337 log variables, CRC 1e0cd7f8, 16 blocks, 128 ops; 205 params, CRC 584f5d8a.
+  EXPECT_TRUE((FromFirmware("50035101f8d70c1e1080") == Message{LogTocInfo{337, 0x1e0cd7f8, 16, 128}}));
+  EXPECT_TRUE((FromFirmware("2003cd008a5d4f58") == Message{ParamTocInfo{205, 0x584f5d8a}}));
+}
+
+TEST(FirmwareTrace, TocItems) {
+  const auto log = std::get<LogTocItem>(FromFirmware("5002000002637274700072785261746500"));
+  EXPECT_EQ(log.id, 0);
+  EXPECT_EQ(log.type, 2);  // uint16
+  EXPECT_EQ(log.group.view(), "crtp");
+  EXPECT_EQ(log.name.view(), "rxRate");
+  const auto param =
+      std::get<ParamTocItem>(FromFirmware("20022d00286b616c6d616e00726573657445737469"
+                                          "6d6174696f6e00"));
+  EXPECT_EQ(param.id, 0x2d);
+  EXPECT_EQ(param.metadata, 0x28);  // uint8, core
+  EXPECT_EQ(param.group.view(), "kalman");
+  EXPECT_EQ(param.name.view(), "resetEstimation");
+}
+
+TEST(FirmwareTrace, LogControlParamAndDataReplies) {
+  EXPECT_TRUE((FromFirmware("5d050000") == Message{LogControlReply{5, 0, 0}}));  // reset
+  EXPECT_TRUE((FromFirmware("5d060100") == Message{LogControlReply{6, 1, 0}}));  // create 1
+  EXPECT_TRUE((FromFirmware("5d030100") == Message{LogControlReply{3, 1, 0}}));  // start 1
+  // stabilizer.controller (id 0x27) written to 2 (echoed), then read back.
+  const auto echo = std::get<ParamWriteReply>(FromFirmware("2e270002"));
+  EXPECT_EQ(echo.id, 0x27);
+  ASSERT_EQ(echo.value.size(), 1u);
+  EXPECT_EQ(echo.value[0], 2);
+  const auto read = std::get<ParamReadReply>(FromFirmware("2d27000002"));
+  EXPECT_EQ(read.id, 0x27);
+  EXPECT_EQ(read.status, 0);
+  ASSERT_EQ(read.value.size(), 1u);
+  EXPECT_EQ(read.value[0], 2);
+  const auto data = std::get<LogData>(
+      FromFirmware("5201a50c000000000000000000e9ff7f3f000000000000000000000000"));
+  EXPECT_EQ(data.block_id, 1);
+  EXPECT_EQ(data.timestamp_ms, 0x0ca5u);
+  EXPECT_EQ(data.values.size(), 24u);
 }
 
 }  // namespace

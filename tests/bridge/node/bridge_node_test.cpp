@@ -244,6 +244,8 @@ TEST(BridgeNode, ReconnectsWhenTheCrazyflieComesBack) {
   ASSERT_EQ(summary.vehicles.size(), 1u);
   EXPECT_EQ(summary.vehicles[0].connects, 2u);
   EXPECT_EQ(summary.vehicles[0].reconnects, 1u);
+  // No agent at all: each link (the first, the regained one) got a stop at once.
+  EXPECT_GE(summary.vehicles[0].silence_stops, 2u);
 }
 
 TEST(BridgeNode, HardwareVehiclesComeFromTheSwarmFile) {
