@@ -14,9 +14,9 @@
 #   SBLIMP_CF_SITL              ON (default) to build it when the archives are found
 #   SBLIMP_CF_SITL_DIR          folder holding the three files below; default
 #                               ../shared/vendor beside the source tree, when present
-#   SBLIMP_CF_SITL_ARCHIVE      crazyflie-firmware-sitl-6a4d2d00.tar.xz
-#   SBLIMP_CF_FREERTOS_ARCHIVE  FreeRTOS-Kernel-V10.4.1.tar.xz
-#   SBLIMP_CF_SITL_PATCH        crazyflie-firmware-sitl-ticktype.patch (one line:
+#   SBLIMP_CF_SITL_ARCHIVE      crazyflie-firmware-sitl-6a4d2d00.tar.xz (empty: in the folder)
+#   SBLIMP_CF_FREERTOS_ARCHIVE  FreeRTOS-Kernel-V10.4.1.tar.xz (empty: in the folder)
+#   SBLIMP_CF_SITL_PATCH        crazyflie-firmware-sitl-ticktype.patch (empty: in the folder; one line:
 #                               stabilizer.c's lastWakeTime is TickType_t, else the
 #                               POSIX port's 64-bit ticks starve every other task)
 # Needs `python` (Debian: python-is-python3) and `patch`; deploy/install-deps.sh
@@ -31,21 +31,34 @@ if(IS_DIRECTORY "${_cf_shared_vendor}")
 endif()
 set(SBLIMP_CF_SITL_DIR "${_cf_default_dir}" CACHE PATH
     "Folder with the Crazyflie SITL firmware archives (empty: none)")
-set(SBLIMP_CF_SITL_ARCHIVE "${SBLIMP_CF_SITL_DIR}/crazyflie-firmware-sitl-6a4d2d00.tar.xz" CACHE FILEPATH
-    "Crazyflie firmware (CrazySim's sitl-release fork) source archive")
-set(SBLIMP_CF_FREERTOS_ARCHIVE "${SBLIMP_CF_SITL_DIR}/FreeRTOS-Kernel-V10.4.1.tar.xz" CACHE FILEPATH
-    "FreeRTOS-Kernel source archive for the firmware's vendor/FreeRTOS")
-set(SBLIMP_CF_SITL_PATCH "${SBLIMP_CF_SITL_DIR}/crazyflie-firmware-sitl-ticktype.patch" CACHE FILEPATH
-    "Patch applied to the firmware (the POSIX port's tick type)")
+set(SBLIMP_CF_SITL_ARCHIVE "" CACHE FILEPATH
+    "Crazyflie firmware (CrazySim's sitl-release fork) source archive (empty: the one in SBLIMP_CF_SITL_DIR)")
+set(SBLIMP_CF_FREERTOS_ARCHIVE "" CACHE FILEPATH
+    "FreeRTOS-Kernel source archive for the firmware's vendor/FreeRTOS (empty: the one in SBLIMP_CF_SITL_DIR)")
+set(SBLIMP_CF_SITL_PATCH "" CACHE FILEPATH
+    "Patch applied to the firmware, the POSIX port's tick type (empty: the one in SBLIMP_CF_SITL_DIR)")
+# An empty file option means "the file of that name in SBLIMP_CF_SITL_DIR".
+function(_sblimp_cf_file out option default_name)
+  if(${option})
+    set(${out} "${${option}}" PARENT_SCOPE)
+  elseif(SBLIMP_CF_SITL_DIR)
+    set(${out} "${SBLIMP_CF_SITL_DIR}/${default_name}" PARENT_SCOPE)
+  else()
+    set(${out} "" PARENT_SCOPE)
+  endif()
+endfunction()
+_sblimp_cf_file(_cf_archive SBLIMP_CF_SITL_ARCHIVE crazyflie-firmware-sitl-6a4d2d00.tar.xz)
+_sblimp_cf_file(_cf_freertos SBLIMP_CF_FREERTOS_ARCHIVE FreeRTOS-Kernel-V10.4.1.tar.xz)
+_sblimp_cf_file(_cf_patch SBLIMP_CF_SITL_PATCH crazyflie-firmware-sitl-ticktype.patch)
 
 set(SBLIMP_CF_SITL_BINARY "")
 set(SBLIMP_CF_SITL_MISSING "")
 if(NOT SBLIMP_CF_SITL)
   set(SBLIMP_CF_SITL_MISSING "SBLIMP_CF_SITL is OFF")
-elseif(NOT EXISTS "${SBLIMP_CF_SITL_ARCHIVE}" OR NOT EXISTS "${SBLIMP_CF_FREERTOS_ARCHIVE}"
-       OR NOT EXISTS "${SBLIMP_CF_SITL_PATCH}")
+elseif(NOT _cf_archive OR NOT EXISTS "${_cf_archive}" OR NOT _cf_freertos
+       OR NOT EXISTS "${_cf_freertos}" OR NOT _cf_patch OR NOT EXISTS "${_cf_patch}")
   set(SBLIMP_CF_SITL_MISSING
-      "the firmware archives are not there (SBLIMP_CF_SITL_DIR='${SBLIMP_CF_SITL_DIR}')")
+      "its archives were not found (SBLIMP_CF_SITL_DIR='${SBLIMP_CF_SITL_DIR}'; set it, or SBLIMP_CF_SITL_ARCHIVE, SBLIMP_CF_FREERTOS_ARCHIVE and SBLIMP_CF_SITL_PATCH)")
 else()
   find_program(SBLIMP_CF_PYTHON NAMES python)
   find_program(SBLIMP_CF_PATCH_PROGRAM NAMES patch)
@@ -67,15 +80,15 @@ set(_cf_src "${_cf_root}/firmware")
 set(_cf_bin "${_cf_root}/build")
 ExternalProject_Add(crazyflie_sitl
   PREFIX "${_cf_root}"
-  URL "${SBLIMP_CF_SITL_ARCHIVE}"
+  URL "${_cf_archive}"
   DOWNLOAD_EXTRACT_TIMESTAMP ON
   SOURCE_DIR "${_cf_src}"
   BINARY_DIR "${_cf_bin}"
   SOURCE_SUBDIR sitl_make
   PATCH_COMMAND ${CMAKE_COMMAND}
     "-DSRC=${_cf_src}"
-    "-DFREERTOS_ARCHIVE=${SBLIMP_CF_FREERTOS_ARCHIVE}"
-    "-DPATCH_FILE=${SBLIMP_CF_SITL_PATCH}"
+    "-DFREERTOS_ARCHIVE=${_cf_freertos}"
+    "-DPATCH_FILE=${_cf_patch}"
     "-DPATCH_PROGRAM=${SBLIMP_CF_PATCH_PROGRAM}"
     -P "${CMAKE_CURRENT_LIST_DIR}/SblimpCrazyflieSitlPrepare.cmake"
   CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER}
@@ -85,4 +98,4 @@ ExternalProject_Add(crazyflie_sitl
   LOG_BUILD ON
   LOG_OUTPUT_ON_FAILURE ON)
 set(SBLIMP_CF_SITL_BINARY "${_cf_bin}/cf2")
-message(STATUS "Crazyflie SITL firmware: built from ${SBLIMP_CF_SITL_ARCHIVE} into ${_cf_bin}")
+message(STATUS "Crazyflie SITL firmware: built from ${_cf_archive} into ${_cf_bin}")

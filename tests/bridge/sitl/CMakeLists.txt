@@ -6,7 +6,8 @@
 include(SblimpCrazyflieSitl)
 
 sblimp_add_gtest(NAME bridge_sitl_test SOURCES sitl_test.cpp sitl_plugin.cpp
-  LIBS sblimp::connection sblimp::crtp sblimp::link LABELS sitl DDS_DOMAIN 160)
+  LIBS sblimp::connection sblimp::crtp sblimp::link sblimp_test_cpu_share LABELS "sitl;realtime"
+  DDS_DOMAIN 160)
 target_include_directories(bridge_sitl_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bridge_sitl_test PRIVATE
   SBLIMP_CF_SITL_BINARY="${SBLIMP_CF_SITL_BINARY}"

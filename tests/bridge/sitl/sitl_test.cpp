@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "cpu_share.h"
 #include "sblimp/connection/connection.h"
 #include "sblimp/crtp/codec.h"
 #include "sblimp/crtp/quantize.h"
@@ -37,10 +38,19 @@ using connection::State;
 
 constexpr std::int64_t kMs = 1'000'000;
 
-#define SBLIMP_NEED_FIRMWARE()                                                             \
-  do {                                                                                     \
-    if (std::string(SBLIMP_CF_SITL_BINARY).empty() || ::access(SBLIMP_CF_SITL_BINARY, X_OK) != 0) \
-      GTEST_SKIP() << "the Crazyflie SITL firmware was not built: " << SBLIMP_CF_SITL_MISSING; \
+// Why the firmware cannot run here, or "" when it can.
+std::string FirmwareMissing() {
+  if (std::string(SBLIMP_CF_SITL_MISSING).empty() == false) return SBLIMP_CF_SITL_MISSING;
+  if (::access(SBLIMP_CF_SITL_BINARY, X_OK) != 0)
+    return std::string(SBLIMP_CF_SITL_BINARY) + " is not an executable (build target crazyflie_sitl)";
+  return "";
+}
+
+#define SBLIMP_NEED_FIRMWARE()                                                      \
+  do {                                                                              \
+    const std::string missing = FirmwareMissing();                                  \
+    if (!missing.empty())                                                           \
+      GTEST_SKIP() << "the Crazyflie SITL firmware is not available: " << missing; \
   } while (0)
 
 std::int64_t SteadyNs() {
@@ -403,6 +413,7 @@ std::string ReadFile(const std::string& path) {
 // real time, sblimp-bridge links the firmware; 25 s of it.
 TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
   SBLIMP_NEED_FIRMWARE();
+  SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();  // the agent and the firmware run on the wall clock
   Rig rig("chain");
   ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
   const std::string swarm = rig.dir + "/swarm.yaml";
