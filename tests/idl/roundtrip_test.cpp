@@ -196,8 +196,12 @@ void Fill(sblimp_VehicleStatus& s, Filler& f) {
 void Fill(sblimp_LinkStatus& s, Filler& f) {
   s.link_up = true;
   s.ack_rate = f.real();
+  s.radio_acks = true;
   s.retries = f.u32();
   s.latency_s = f.real();
+  s.tx_packets_per_s = f.real();
+  s.rx_packets_per_s = f.real();
+  s.decode_errors = f.u32();
   f.fill(s.uri);
 }
 void Fill(sblimp_GroundTruth& s, Filler& f) {

@@ -121,7 +121,12 @@ void ToLinkStatus(std::uint16_t vehicle_id, std::int64_t stamp_ns,
   // -1 passes through: not measurable (a UDP peer that does not echo, or
   // the first second), never a made-up 1.
   out->ack_rate = !out->link_up ? 0.0 : in.link.ack_rate;
+  out->radio_acks = in.link.ack_source == connection::AckSource::kRadioAcks;
   out->retries = static_cast<std::uint32_t>(std::min<std::uint64_t>(in.link.retries, UINT32_MAX));
+  out->tx_packets_per_s = in.link.tx_packets_per_s;
+  out->rx_packets_per_s = in.link.rx_packets_per_s;
+  out->decode_errors =
+      static_cast<std::uint32_t>(std::min<std::uint64_t>(in.counters.decode_errors, UINT32_MAX));
   out->latency_s = in.link.rtt_s >= 0 ? in.link.rtt_s : in.link.echo_rtt_s >= 0 ? in.link.echo_rtt_s : 0.0;
   const std::size_t n = std::min(in.uri.size(), sizeof out->uri - 1);
   std::memcpy(out->uri, in.uri.data(), n);

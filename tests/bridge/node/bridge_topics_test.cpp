@@ -123,9 +123,17 @@ TEST(BridgeTopics, LinkStatusReportsAckRateAndLatency) {
   s.link.ack_rate = 0.93;
   s.link.retries = 12;
   s.link.rtt_s = 0.004;
+  s.link.ack_source = connection::AckSource::kRadioAcks;
+  s.link.tx_packets_per_s = 120;
+  s.link.rx_packets_per_s = 140;
+  s.counters.decode_errors = 3;
   sblimp_LinkStatus out{};
   ToLinkStatus(1, 9, s, &out);
   EXPECT_TRUE(out.link_up);
+  EXPECT_TRUE(out.radio_acks);
+  EXPECT_EQ(out.tx_packets_per_s, 120);
+  EXPECT_EQ(out.rx_packets_per_s, 140);
+  EXPECT_EQ(out.decode_errors, 3u);
   EXPECT_DOUBLE_EQ(out.ack_rate, 0.93);
   EXPECT_EQ(out.retries, 12u);
   EXPECT_DOUBLE_EQ(out.latency_s, 0.004);
@@ -137,10 +145,12 @@ TEST(BridgeTopics, LinkStatusReportsAckRateAndLatency) {
   // UDP with a peer that does not echo: not measurable, said as -1, not 1.
   s.state = connection::State::kConnected;
   s.link.ack_rate = -1;
+  s.link.ack_source = connection::AckSource::kNone;
   s.link.rtt_s = -1;
   s.link.echo_rtt_s = 0.0007;
   ToLinkStatus(1, 9, s, &out);
   EXPECT_EQ(out.ack_rate, -1);
+  EXPECT_FALSE(out.radio_acks);
   EXPECT_DOUBLE_EQ(out.latency_s, 0.0007);
   s.uri = std::string(300, 'x');  // longer than the IDL bound: truncated, terminated
   ToLinkStatus(1, 9, s, &out);

@@ -20,8 +20,9 @@ if(SBLIMP_WITH_DDS)
     SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SBLIMP_BRIDGE_PATH="$<TARGET_FILE:sblimp-bridge>"
     SBLIMP_AGENT_PATH="$<TARGET_FILE:sblimp-agent>"
-    SBLIMP_MOCAP_PATH="$<TARGET_FILE:sblimp-mocap>")
-  add_dependencies(bridge_sitl_test sblimp-bridge sblimp-agent sblimp-mocap)
+    SBLIMP_MOCAP_PATH="$<TARGET_FILE:sblimp-mocap>"
+    SBLIMP_CMD_PATH="$<TARGET_FILE:sblimp-cmd>")
+  add_dependencies(bridge_sitl_test sblimp-bridge sblimp-agent sblimp-mocap sblimp-cmd)
 endif()
 if(TARGET crazyflie_sitl)
   add_dependencies(bridge_sitl_test crazyflie_sitl)

@@ -390,11 +390,25 @@ TEST(SitlFirmware, AFirmwareRestartIsDetectedAndReconnected) {
 }
 
 #ifdef SBLIMP_SITL_CHAIN
-// The number after "key": in a one-line JSON summary (first occurrence).
+// The value after "key": in one line of JSON (first occurrence), as a number
+// (true 1, false 0); NaN when absent.
 double JsonNumber(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": ");
+  auto at = json.find("\"" + key + "\":");
   if (at == std::string::npos) return NAN;
-  return std::atof(json.c_str() + at + key.size() + 4);
+  at += key.size() + 3;
+  while (at < json.size() && json[at] == ' ') ++at;
+  if (json.compare(at, 4, "true") == 0) return 1;
+  if (json.compare(at, 5, "false") == 0) return 0;
+  return std::atof(json.c_str() + at);
+}
+
+// The last complete line of a text ("" when none).
+std::string LastLine(const std::string& text) {
+  const auto end = text.find_last_of('\n');
+  if (end == std::string::npos || end == 0) return "";
+  const auto start = text.find_last_of('\n', end - 1);
+  return text.substr(start == std::string::npos ? 0 : start + 1,
+                     end - (start == std::string::npos ? 0 : start + 1));
 }
 
 std::string ReadFile(const std::string& path) {
@@ -454,12 +468,34 @@ TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
                       "--duration", "30"},
                      rig.dir + "/mocap.log");
   ASSERT_TRUE(bridge.running() && agent.running() && mocap.running());
+  // Subscribers on the bridge's topics, as an operator would watch them.
+  auto echo = [&](const char* topic) {
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{SBLIMP_CMD_PATH, "--domain", domain, "--vehicle", "1", "echo",
+                                 topic, "--count", "50", "--timeout", "60"},
+        rig.dir + "/echo_" + topic + ".jsonl");
+  };
+  auto echo_imu = echo("imu");
+  auto echo_onboard = echo("onboard");
+  auto echo_link = echo("link");
   const int bridge_rc = bridge.Wait(120'000);
   const std::int64_t bridge_exit_ns = SteadyNs();
   EXPECT_EQ(bridge_rc, 0) << ReadFile(rig.dir + "/bridge.log");
   std::this_thread::sleep_for(500ms);
   mocap.Stop();
   agent.Stop();
+  for (auto* e : {echo_imu.get(), echo_onboard.get(), echo_link.get()})
+    EXPECT_EQ(e->Wait(10'000), 0) << "a topic echo did not get its 50 samples";
+  for (const char* topic : {"imu", "onboard", "link"}) {
+    const std::string text = ReadFile(rig.dir + "/echo_" + topic + ".jsonl");
+    std::printf("%s, last sample: %s\n", topic, LastLine(text).c_str());
+  }
+  const std::string link_sample = LastLine(ReadFile(rig.dir + "/echo_link.jsonl"));
+  EXPECT_EQ(JsonNumber(link_sample, "link_up"), 1) << link_sample;
+  EXPECT_EQ(JsonNumber(link_sample, "radio_acks"), 0) << link_sample;  // UDP: echoes
+  EXPECT_GT(JsonNumber(link_sample, "ack_rate"), 0.5) << link_sample;
+  EXPECT_GT(JsonNumber(link_sample, "rx_packets_per_s"), 50) << link_sample;  // imu at 100 Hz
+  EXPECT_EQ(JsonNumber(link_sample, "decode_errors"), 0) << link_sample;
   const std::string json = ReadFile(summary_path);
   ASSERT_FALSE(json.empty()) << "no bridge summary; log:\n" << ReadFile(rig.dir + "/bridge.log");
   std::printf("bridge summary: %s\n", json.c_str());

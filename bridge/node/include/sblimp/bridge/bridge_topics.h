@@ -47,8 +47,9 @@ void ToBattery(std::uint16_t vehicle_id, std::int64_t stamp_ns,
                const connection::BatterySample& in, sblimp_Battery* out);
 /// link_up: connected; ack_rate: the last second's (radio acks, or UDP
 /// null-packet echoes; -1 when not measurable, 0 when lost); retries;
-/// latency_s: the last request round trip, else the last echo's (0 when
-/// unknown); uri (truncated to the IDL bound).
+/// radio_acks: which; latency_s: the last request round trip, else the last
+/// echo's (0 when unknown); packets per second each way; decode errors;
+/// uri (truncated to the IDL bound).
 void ToLinkStatus(std::uint16_t vehicle_id, std::int64_t stamp_ns,
                   const connection::Status& in, sblimp_LinkStatus* out);
 

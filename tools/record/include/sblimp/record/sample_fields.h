@@ -214,8 +214,12 @@ template <typename V>
 void VisitBody(const sblimp_LinkStatus& s, V& v) {
   v.value("link_up", s.link_up);
   v.value("ack_rate", s.ack_rate);
+  v.value("radio_acks", s.radio_acks);
   v.value("retries", s.retries);
   v.value("latency_s", s.latency_s);
+  v.value("tx_packets_per_s", s.tx_packets_per_s);
+  v.value("rx_packets_per_s", s.rx_packets_per_s);
+  v.value("decode_errors", s.decode_errors);
   v.value("uri", static_cast<const char*>(s.uri));
 }
 
