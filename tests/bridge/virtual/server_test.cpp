@@ -120,11 +120,14 @@ TEST(VirtualCrazyflieServer, NullProbeIsAnsweredOnlyWhenAsked) {
   link::UdpTransport a(Loopback(quiet.port())), b(Loopback(scannable.port()));
   ASSERT_EQ(a.Send(Up(crtp::NullPacket{})), link::LinkOutcome::kOk);
   ASSERT_EQ(b.Send(Up(crtp::NullPacket{})), link::LinkOutcome::kOk);
+  // The transport counts an empty null reply as the echo of its null packet
+  // (UDP's only link-quality measure) and does not return it.
   crtp::Packet reply;
-  ASSERT_EQ(b.Receive(&reply, 2000), link::LinkOutcome::kOk);
-  EXPECT_EQ(reply.header(), 0xF3);
-  EXPECT_TRUE(reply.empty());
+  for (int i = 0; i < 200 && b.counters().echo_replies == 0; ++i)
+    EXPECT_EQ(b.Receive(&reply, 10), link::LinkOutcome::kTimeout);
+  EXPECT_EQ(b.counters().echo_replies, 1u);
   EXPECT_EQ(a.Receive(&reply, 100), link::LinkOutcome::kTimeout);
+  EXPECT_EQ(a.counters().echo_replies, 0u);
   EXPECT_EQ(quiet.counters().count<crtp::NullPacket>(), 1u);
 }
 
