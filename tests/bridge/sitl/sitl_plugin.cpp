@@ -284,6 +284,12 @@ int ChildProcess::Wait(int timeout_ms) {
   }
 }
 
+int ChildProcess::Signal(int signal, int timeout_ms) {
+  if (pid_ <= 0) return -1;
+  ::kill(pid_, signal);
+  return Wait(timeout_ms);
+}
+
 void ChildProcess::Stop() {
   if (pid_ <= 0) return;
   ::kill(pid_, SIGTERM);

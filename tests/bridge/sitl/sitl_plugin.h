@@ -124,6 +124,8 @@ class ChildProcess {
   /// Waits up to timeout_ms for it to exit: its exit code, 128 + signal, or
   /// -1 when it is still running (or never started).
   int Wait(int timeout_ms);
+  /// Sends `signal` (SIGINT, SIGTERM), then Wait(timeout_ms).
+  int Signal(int signal, int timeout_ms);
   void Stop();
 
  private:

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -424,7 +425,7 @@ std::string ReadFile(const std::string& path) {
 
 // The real-vehicle chain as on a flying day, with the firmware instead of a
 // Crazyflie: sblimp-mocap replays a pose, sblimp-agent steps on its ticks in
-// real time, sblimp-bridge links the firmware; 25 s of it.
+// real time, sblimp-bridge links the firmware; 25 s of it, ended by SIGTERM.
 TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
   SBLIMP_NEED_FIRMWARE();
   SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();  // the agent and the firmware run on the wall clock
@@ -457,7 +458,10 @@ TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
   const std::string summary_path = rig.dir + "/bridge.json";
   // The bridge's TOC cache under the run, not in the user's ~/.cache.
   ::setenv("XDG_CACHE_HOME", (rig.dir + "/cache").c_str(), 1);
-  ChildProcess bridge({SBLIMP_BRIDGE_PATH, "--swarm", swarm, "--domain", domain, "--duration", "25",
+  // The bridge is ended as an operator ends it, with SIGTERM (its --duration
+  // is only a backstop): the stop must go out on that path too.
+  const std::int64_t start_ns = SteadyNs();
+  ChildProcess bridge({SBLIMP_BRIDGE_PATH, "--swarm", swarm, "--domain", domain, "--duration", "90",
                        "--summary", summary_path},
                       rig.dir + "/bridge.log");
   ChildProcess agent({SBLIMP_AGENT_PATH, "--vehicle", "1", "--swarm", swarm, "--mode", "realtime",
@@ -478,7 +482,10 @@ TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
   auto echo_imu = echo("imu");
   auto echo_onboard = echo("onboard");
   auto echo_link = echo("link");
-  const int bridge_rc = bridge.Wait(120'000);
+  // 25 s of the chain, then SIGTERM.
+  while (SteadyNs() - start_ns < 25'000 * kMs && bridge.running()) std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(bridge.running()) << "the bridge ended early:\n" << ReadFile(rig.dir + "/bridge.log");
+  const int bridge_rc = bridge.Signal(SIGTERM, 20'000);
   const std::int64_t bridge_exit_ns = SteadyNs();
   EXPECT_EQ(bridge_rc, 0) << ReadFile(rig.dir + "/bridge.log");
   std::this_thread::sleep_for(500ms);
@@ -499,6 +506,8 @@ TEST(SitlFirmware, TheRealVehicleChainRunsAgainstTheFirmware) {
   const std::string json = ReadFile(summary_path);
   ASSERT_FALSE(json.empty()) << "no bridge summary; log:\n" << ReadFile(rig.dir + "/bridge.log");
   std::printf("bridge summary: %s\n", json.c_str());
+  EXPECT_EQ(JsonNumber(json, "interrupted"), 1);  // SIGTERM, not --duration
+  EXPECT_GE(JsonNumber(json, "wall_time_s"), 20);
   EXPECT_EQ(JsonNumber(json, "decode_errors"), 0);
   EXPECT_EQ(JsonNumber(json, "protocol_version"), 7);
   EXPECT_GE(JsonNumber(json, "connects"), 1);
