@@ -366,6 +366,42 @@ TEST(SitlFirmware, SetpointsAndExtposeAreTakenAndTheExitStopsTheMotorsAtOnce) {
   EXPECT_LT(off_ns - exit_ns, 500 * kMs);
 }
 
+// The e-stop this firmware knows (protocol 7: localization port 6, type 3)
+// latches: the motors stop and stay off while setpoints keep coming.
+TEST(SitlFirmware, TheEmergencyStopLatchesTheMotorsOff) {
+  SBLIMP_NEED_FIRMWARE();
+  Rig rig("estop");
+  ASSERT_TRUE(rig.plugin.ok()) << rig.plugin.error();
+  ConnectionOptions o = rig.Options();
+  o.log_imu = false;
+  Connection c(o, Connection::FactoryFor(rig.uri()));
+  SBLIMP_CONNECT(c);
+  ASSERT_TRUE(c.SendSetpoint(crtp::VelocityWorld{0, 0, 0, 0}, SteadyNs(), 60'000 * kMs));
+  ASSERT_TRUE(PollUntil(c, [&] { return !AllZero(rig.plugin.last_motors()); }, 20s))
+      << "the motors never ran";
+  const std::int64_t estop_ns = SteadyNs();
+  ASSERT_TRUE(c.SendEmergencyStop());
+  // The agent goes on asking: a fresh velocity setpoint every 100 ms for 2 s.
+  std::int64_t next_ns = 0;
+  PollUntil(c, [] { return false; }, 2000ms, [&](std::int64_t now) {
+    if (now >= next_ns) {
+      next_ns = now + 100 * kMs;
+      EXPECT_TRUE(c.SendSetpoint(crtp::VelocityWorld{0, 0, 0.1f, 0}, now, 300 * kMs));
+    }
+  });
+  std::int64_t off_ns = -1;
+  std::uint64_t on_after_off = 0;
+  for (const MotorSample& m : rig.plugin.motors()) {
+    if (m.t_ns < estop_ns) continue;
+    if (off_ns < 0 && AllZero(m)) off_ns = m.t_ns;
+    if (off_ns >= 0 && !AllZero(m)) ++on_after_off;
+  }
+  ASSERT_GE(off_ns, 0) << "the motors ran on after the e-stop";
+  std::printf("e-stop to motors off: %.1f ms\n", static_cast<double>(off_ns - estop_ns) * 1e-6);
+  EXPECT_LT(off_ns - estop_ns, 500 * kMs);
+  EXPECT_EQ(on_after_off, 0u) << "motor packets not all zero after the e-stop, setpoints notwithstanding";
+}
+
 TEST(SitlFirmware, AFirmwareRestartIsDetectedAndReconnected) {
   SBLIMP_NEED_FIRMWARE();
   Rig rig("restart");
