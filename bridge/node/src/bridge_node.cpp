@@ -67,6 +67,9 @@ std::uint8_t PackedItemId(const BridgeVehicle& v) {
   return static_cast<std::uint8_t>(v.id & 0xFF);
 }
 
+// Exit stops on a link without acks (UDP): repeated every 20 ms for 200 ms.
+constexpr std::chrono::milliseconds kExitStopRepeat{20};
+constexpr std::chrono::milliseconds kExitStopLinger{200};
 constexpr std::int64_t kEstopResend_ns = 500'000'000;  // UDP may drop it; the firmware latches
 
 }  // namespace
@@ -529,12 +532,27 @@ struct BridgeNode::Impl {
       g.dirty = false;
     }
     // Letting go: motors off first, as cflib's close_link does.
+    bool unacked = false;  // a link that cannot tell whether its stop arrived
     for (const std::size_t i : g.vehicles) {
       VehicleRoute& r = *vehicles[i];
-      if (r.conn->state() == connection::State::kConnected && r.conn->StopMotors())
+      if (r.conn->state() == connection::State::kConnected && r.conn->StopMotors()) {
         ++r.summary.exit_stops;
-      else
+        unacked |= !r.conn->status().link.counters.has_acks;
+      } else {
         r.conn->ClearSetpoint();
+      }
+    }
+    // A radio retries its stop until acked; a UDP datagram may be lost (a
+    // SITL firmware drops packets when its 5-deep receive queue is full), so
+    // there the stop is repeated every kExitStopRepeat for kExitStopLinger.
+    for (auto t = Steady::now() + kExitStopLinger; unacked && Steady::now() < t;) {
+      std::this_thread::sleep_for(kExitStopRepeat);
+      for (const std::size_t i : g.vehicles) {
+        VehicleRoute& r = *vehicles[i];
+        if (r.conn->state() == connection::State::kConnected &&
+            !r.conn->status().link.counters.has_acks)
+          r.conn->StopMotors();
+      }
     }
   }
 

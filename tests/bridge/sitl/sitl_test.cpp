@@ -339,8 +339,14 @@ TEST(SitlFirmware, SetpointsAndExtposeAreTakenAndTheExitStopsTheMotorsAtOnce) {
               before.pwm[3]);
   EXPECT_EQ(s.counters.decode_errors, 0u) << s.last_decode_error;
 
-  // Letting go: the Connection's destructor sends cflib's stop.
+  // Letting go as the bridge does: cflib's stop, repeated every 20 ms for
+  // 200 ms since UDP has no acks (a starved firmware's 5-deep receive queue
+  // drops packets), then the Connection's destructor sends one more.
   const std::int64_t exit_ns = SteadyNs();
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_TRUE(c->StopMotors());
+    std::this_thread::sleep_for(20ms);
+  }
   c.reset();
   std::this_thread::sleep_for(1000ms);
   const auto trace = rig.plugin.trace();

@@ -296,6 +296,9 @@ class Connection {
   /// now. False when no link is open or the send failed. The destructor
   /// calls it when a link is open, so every way out of the process that
   /// unwinds (end of run, SIGINT/SIGTERM, an exception) stops the motors.
+  /// A radio retries it until acked; over UDP (no acks) the datagram may be
+  /// lost, so a caller with a clock repeats it for a while (the bridge: every
+  /// 20 ms for 200 ms) before it lets go.
   bool StopMotors();
   /// Sends once, immediately (extpose, packed broadcasts, estop, ...).
   bool SendNow(const crtp::Message& m);
