@@ -406,7 +406,8 @@ struct BridgeNode::Impl {
     const std::int64_t valid_ns = static_cast<std::int64_t>(options.setpoint_valid_ms) * 1'000'000;
     if (connected && !estop && !r.silence_stopped &&
         (r.last_agent_ns == 0 || now_ns - r.last_agent_ns >= valid_ns)) {
-      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, 0)) ++r.summary.silence_stops;
+      // Re-sent while valid (every setpoint_resend_ms), so a lost UDP datagram is not the end of it.
+      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.silence_stops;
       r.silence_stopped = true;
     }
     if (connected && !estop && r.last_setpoint_ns == 0) r.last_setpoint_ns = now_ns;
