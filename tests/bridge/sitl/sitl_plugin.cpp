@@ -135,6 +135,7 @@ void SitlPlugin::ServeLoop() {
       std::lock_guard<std::mutex> lock(mu_);
       if (k == 0) {  // the firmware's side
         Record(Leg::kFromFirmware, buf, n);
+        last_firmware_ns_ = SteadyNs();
         if (n == 1 && buf[0] == kHandshake) {
           // A (re)started firmware: talk to it from now on.
           have_firmware_ = true;
@@ -242,6 +243,11 @@ MotorSample SitlPlugin::last_motors() const {
   return motors_.empty() ? MotorSample{} : motors_.back();
 }
 
+std::int64_t SitlPlugin::last_firmware_ns() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return last_firmware_ns_;
+}
+
 void SitlPlugin::ClearTrace() {
   std::lock_guard<std::mutex> lock(mu_);
   trace_.clear();
@@ -269,6 +275,14 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log
 }
 
 ChildProcess::~ChildProcess() { Stop(); }
+
+std::vector<std::string> FirmwareProcess::Argv(const std::string& binary, std::uint16_t port) {
+  constexpr const char* kStdbuf = "/usr/bin/stdbuf";
+  std::vector<std::string> argv;
+  if (::access(kStdbuf, X_OK) == 0) argv = {kStdbuf, "-oL"};
+  argv.insert(argv.end(), {binary, std::to_string(port), "127.0.0.1"});
+  return argv;
+}
 
 int ChildProcess::Wait(int timeout_ms) {
   if (pid_ <= 0) return -1;

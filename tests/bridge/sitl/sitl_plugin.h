@@ -86,6 +86,8 @@ class SitlPlugin {
   std::vector<MotorSample> motors() const;
   /// The latest motor sample, or one with t_ns 0 when none came yet.
   MotorSample last_motors() const;
+  /// Steady clock of the firmware's last packet; 0 before the first.
+  std::int64_t last_firmware_ns() const;
   /// Forgets the trace and the motor samples (counters stay).
   void ClearTrace();
 
@@ -104,6 +106,7 @@ class SitlPlugin {
 
   mutable std::mutex mu_;
   bool have_firmware_ = false, have_client_ = false;
+  std::int64_t last_firmware_ns_ = 0;
   std::uint32_t fw_addr_ = 0, client_addr_ = 0;  // network order
   std::uint16_t fw_port_ = 0, cl_port_ = 0;      // network order
   SitlPluginCounters counters_;
@@ -133,11 +136,13 @@ class ChildProcess {
   std::string error_;
 };
 
-/// The firmware: `cf2 PORT 127.0.0.1`.
+/// The firmware: `cf2 PORT 127.0.0.1`, under `stdbuf -oL` when there is one
+/// (its DEBUG_PRINTs go to a buffered stdout, lost when it is killed).
 class FirmwareProcess : public ChildProcess {
  public:
   FirmwareProcess(const std::string& binary, std::uint16_t port, const std::string& log_path)
-      : ChildProcess({binary, std::to_string(port), "127.0.0.1"}, log_path) {}
+      : ChildProcess(Argv(binary, port), log_path) {}
+  static std::vector<std::string> Argv(const std::string& binary, std::uint16_t port);
 };
 
 }  // namespace sblimp::sitl
