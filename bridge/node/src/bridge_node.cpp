@@ -69,6 +69,9 @@ std::uint8_t PackedItemId(const BridgeVehicle& v) {
   return static_cast<std::uint8_t>(v.id & 0xFF);
 }
 
+// Exit stops on a link without acks (UDP): repeated every 20 ms for 200 ms.
+constexpr std::chrono::milliseconds kExitStopRepeat{20};
+constexpr std::chrono::milliseconds kExitStopLinger{200};
 constexpr std::int64_t kEstopResend_ns = 500'000'000;  // UDP may drop it; the firmware latches
 
 }  // namespace
@@ -231,6 +234,9 @@ struct VehicleRoute {
   std::int64_t last_estop_ns = 0;
   std::int64_t next_status_ns = 0;
   std::int64_t last_setpoint_ns = 0;  // anything through SendSetpoint, steady
+  std::int64_t last_agent_ns = 0;     // last agent setpoint forwarded (or stop for its intent), steady
+  bool silence_stopped = false;       // a silence stop went out on this connection, this silence
+  bool was_connected = false;
   bool broadcast_poses = false;       // a radio vehicle with `mocap: packed`
   std::optional<connection::State> last_state;  // logged once per change
   std::string last_reason;
@@ -415,6 +421,17 @@ struct BridgeNode::Impl {
       const bool new_setpoint = box.velocity || box.full_state;
       if (new_setpoint && connected) ForwardSetpoint(r, box, now_ns);
     }
+    // The agent gone (no setpoint for setpoint_valid_ms), or a link regained
+    // while it is: motors off now, once, not at the firmware's watchdog.
+    if (connected && !r.was_connected) r.silence_stopped = false;
+    r.was_connected = connected;
+    const std::int64_t valid_ns = static_cast<std::int64_t>(options.setpoint_valid_ms) * 1'000'000;
+    if (connected && !estop && !r.silence_stopped &&
+        (r.last_agent_ns == 0 || now_ns - r.last_agent_ns >= valid_ns)) {
+      // Re-sent while valid (every setpoint_resend_ms), so a lost UDP datagram is not the end of it.
+      if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.silence_stops;
+      r.silence_stopped = true;
+    }
     if (connected && !estop && r.last_setpoint_ns == 0) r.last_setpoint_ns = now_ns;
     if (connected && !estop &&
         now_ns - r.last_setpoint_ns >= static_cast<std::int64_t>(options.idle_stop_every_ms) * 1'000'000) {
@@ -505,6 +522,8 @@ struct BridgeNode::Impl {
     // The agent is alive (it wrote a setpoint); what it wants depends on
     // its supervisor: motors off unless it flies.
     r.last_setpoint_ns = now_ns;
+    r.last_agent_ns = now_ns;
+    r.silence_stopped = false;
     if (r.intent && *r.intent != AgentIntent::kFly) {
       if (r.conn->SendSetpoint(crtp::Message{crtp::Stop{}}, now_ns, valid_ns)) ++r.summary.stops;
       return;
@@ -535,7 +554,29 @@ struct BridgeNode::Impl {
       g.wake.wait_for(lock, std::chrono::milliseconds(1), [&] { return g.dirty || stop_threads.load(); });
       g.dirty = false;
     }
-    for (const std::size_t i : g.vehicles) vehicles[i]->conn->ClearSetpoint();
+    // Letting go: motors off first, as cflib's close_link does.
+    bool unacked = false;  // a link that cannot tell whether its stop arrived
+    for (const std::size_t i : g.vehicles) {
+      VehicleRoute& r = *vehicles[i];
+      if (r.conn->state() == connection::State::kConnected && r.conn->StopMotors()) {
+        ++r.summary.exit_stops;
+        unacked |= !r.conn->status().link.counters.has_acks;
+      } else {
+        r.conn->ClearSetpoint();
+      }
+    }
+    // A radio retries its stop until acked; a UDP datagram may be lost (a
+    // SITL firmware drops packets when its 5-deep receive queue is full), so
+    // there the stop is repeated every kExitStopRepeat for kExitStopLinger.
+    for (auto t = Steady::now() + kExitStopLinger; unacked && Steady::now() < t;) {
+      std::this_thread::sleep_for(kExitStopRepeat);
+      for (const std::size_t i : g.vehicles) {
+        VehicleRoute& r = *vehicles[i];
+        if (r.conn->state() == connection::State::kConnected &&
+            !r.conn->status().link.counters.has_acks)
+          r.conn->StopMotors();
+      }
+    }
   }
 
   BridgeOptions options;
@@ -684,6 +725,7 @@ std::string BridgeRunSummary::Json() const {
       << ", \"setpoints_forwarded\": " << v.setpoints_forwarded
       << ", \"setpoints_rejected\": " << v.setpoints_rejected << ", \"stops\": " << v.stops
       << ", \"emergency_stops\": " << v.emergency_stops << ", \"idle_stops\": " << v.idle_stops
+      << ", \"silence_stops\": " << v.silence_stops << ", \"exit_stops\": " << v.exit_stops
       << ", \"poses_forwarded\": " << v.poses_forwarded
       << ", \"poses_untracked\": " << v.poses_untracked
       << ", \"poses_superseded\": " << v.poses_superseded
