@@ -170,9 +170,6 @@ struct AgentNode::Impl {
       case core::SequenceCheck::kReversed: Reject(Rejection::kOutOfOrder); return false;
       default: break;
     }
-    rejections.sequence_gap = 0;
-    AddSaturating(&rejections.sequence_gap,
-                  imu_order.counts().missing + mocap_order.counts().missing);
     return true;
   }
 
@@ -203,7 +200,7 @@ struct AgentNode::Impl {
 
   // A tick from `from`: the world's moves the clock when the gate takes it.
   bool AcceptTick(WorldLock::Verdict from, std::uint16_t vehicle_id, std::uint64_t k,
-                  std::int64_t t_ns, std::int64_t dt_ns) {
+                  std::int64_t t_ns, std::int64_t dt_ns, std::int64_t mono_ns) {
     if (from == WorldLock::Verdict::kForeign) {
       Reject(Rejection::kForeignWriter);
       return false;
@@ -213,7 +210,7 @@ struct AgentNode::Impl {
       return false;
     }
     if (from == WorldLock::Verdict::kNewWorld) clock.Reset();
-    const core::TimeCheck check = clock.AcceptTick(k, t_ns, dt_ns, MonotonicNs());
+    const core::TimeCheck check = clock.AcceptTick(k, t_ns, dt_ns, mono_ns);
     if (check != core::TimeCheck::kOk) {
       Reject(ToRejection(check));
       return false;
@@ -224,7 +221,7 @@ struct AgentNode::Impl {
   // Real time: a tick is computed at once from what has arrived, and
   // answered from the receive thread, with no hand-off on the way.
   void OnTickSample(const sblimp_Tick& t, WorldLock::Verdict from) {
-    if (!AcceptTick(from, t.vehicle_id, t.tick_index, t.t_ns, t.dt_ns)) return;
+    if (!AcceptTick(from, t.vehicle_id, t.tick_index, t.t_ns, t.dt_ns, MonotonicNs())) return;
     last_tick_wall = Clock::now();
     ServeTick(t.tick_index, t.t_ns);
   }
@@ -234,8 +231,8 @@ struct AgentNode::Impl {
   // A refused tick's samples are refused with it.
   void OnSensorTick(const sblimp_SensorTick& t, dds_instance_handle_t writer,
                     WorldLock::Verdict from) {
-    if (!AcceptTick(from, t.vehicle_id, t.tick_index, t.t_ns, t.dt_ns)) return;
     const std::int64_t mono_ns = MonotonicNs();
+    if (!AcceptTick(from, t.vehicle_id, t.tick_index, t.t_ns, t.dt_ns, mono_ns)) return;
     for (std::uint32_t i = 0; i < t.imu._length; ++i) OnImuSample(t.imu._buffer[i], writer, mono_ns);
     for (std::uint32_t i = 0; i < t.mocap._length; ++i)
       OnMocapSample(t.mocap._buffer[i], writer, mono_ns);
@@ -258,7 +255,6 @@ struct AgentNode::Impl {
   }
 
   void RefuseMission(const sblimp_Mission& m, const core::Status& s) {
-    ++summary.missions_rejected;
     AddSaturating(&rejections.missions_rejected, 1);
     spdlog::warn("vehicle {}: mission {} rejected: {}: {}", id, m.mission_id, s.field(), s.reason());
     WriteAck(sblimp_COMMAND_KIND_MISSION, m.mission_id, m.header.stamp_ns, s);
@@ -332,7 +328,6 @@ struct AgentNode::Impl {
       mission_id = order.mission_id;
       ++summary.missions_applied;
     } else {
-      ++summary.missions_rejected;
       AddSaturating(&rejections.missions_rejected, 1);
       spdlog::warn("vehicle {}: mission {} not flown: {}: {}", id, order.mission_id, s.field(),
                    s.reason());
@@ -438,10 +433,18 @@ struct AgentNode::Impl {
       WriteStatus(true, k, t_ns);
   }
 
+  // The counters, with the gaps summed from the per-writer orders.
+  sblimp_RejectionCounters Rejections() const {
+    sblimp_RejectionCounters r = rejections;
+    r.sequence_gap = 0;
+    AddSaturating(&r.sequence_gap, imu_order.counts().missing + mocap_order.counts().missing);
+    return r;
+  }
+
   void WriteStatus(bool ready, std::uint64_t k, std::int64_t t_ns) {
     sblimp_VehicleStatus s{};
     ToVehicleStatus(id, k, t_ns, ready, mission_id, last, &s);
-    s.rejections = rejections;
+    s.rejections = Rejections();
     status.write(s);
   }
 
@@ -562,8 +565,9 @@ AgentRunSummary AgentNode::Run(const std::atomic<bool>& stop) {
   }
   std::lock_guard<std::mutex> lock(m.mutex);
   m.WriteStatus(false, m.summary.last_tick, m.last.supervisor.last_transition_ns);
-  m.summary.missing_samples = m.rejections.sequence_gap;
-  m.summary.rejections = m.rejections;
+  m.summary.rejections = m.Rejections();
+  m.summary.missing_samples = m.summary.rejections.sequence_gap;
+  m.summary.missions_rejected = m.summary.rejections.missions_rejected;
   m.summary.final_state = core::ToString(m.last.supervisor.state);
   return m.summary;
 }

@@ -111,8 +111,8 @@ struct VehicleLink {
   Clock::time_point published_at;  // when this tick's SensorTick was written
   // The rotor range a command must lie in (the true vehicle's, fixed).
   double u_min_N = 0, u_max_N = 0;
-  dds_instance_handle_t status_writer = 0;  // the agent process announcing it
-  // Its agent's participant: the only one whose statuses and commands count.
+  // Its agent (the process announcing it, and its participant): the only
+  // one whose statuses and commands count.
   std::unique_ptr<dds::SpeakerLock> agent = std::make_unique<dds::SpeakerLock>();
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
   physics::WatchdogStage watchdog = physics::WatchdogStage::kIdle;  // last seen
@@ -330,17 +330,17 @@ struct SimNode::Impl {
       // the vehicle (a stray or hostile status would unready it, or take
       // over its commands); a restarted agent is heard once the old one is
       // gone, from its next status.
+      const dds_instance_handle_t before = v->agent->status_writer();
       if (!v->agent->Claim(statuses.handle(), writer)) {
         ++v->summary.foreign_statuses;
         continue;
       }
-      if (v->status_writer != 0 && writer != v->status_writer && sim.tick() > 0 &&
+      if (before != 0 && writer != before && sim.tick() > 0 &&
           options.mode == SimMode::kLockstep) {
         v->summary.late_join = true;
         spdlog::warn("vehicle {}: a new agent at tick {} (restarted?)", v->id, sim.tick());
         Event(v, "new agent");
       }
-      v->status_writer = writer;
       if (s.ready && !v->ready) {
         if (sim.tick() > 0 && options.mode == SimMode::kLockstep) v->summary.late_join = true;
         spdlog::info("vehicle {} ready at tick {}", v->id, sim.tick());
@@ -471,7 +471,7 @@ struct SimNode::Impl {
   // agent, and costs a tick_timeout miss.
   bool AgentHearsTicks(const VehicleLink& v) const {
     dds_guid_t agent{};
-    return dds::MatchedWriterParticipant(statuses.handle(), v.status_writer, &agent) &&
+    return dds::MatchedWriterParticipant(statuses.handle(), v.agent->status_writer(), &agent) &&
            (v.sensor_tick.matched_reader_of(agent) || v.tick.matched_reader_of(agent));
   }
 

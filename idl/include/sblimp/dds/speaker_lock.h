@@ -45,6 +45,12 @@ class SpeakerLock {
     return true;
   }
 
+  /// The speaker's status writer (0: none heard yet).
+  dds_instance_handle_t status_writer() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return status_writer_;
+  }
+
   /// True when `writer`, seen on `reader`, belongs to the speaker's participant.
   bool FromSpeaker(dds_entity_t reader, dds_instance_handle_t writer) {
     std::lock_guard<std::mutex> lock(mutex_);
