@@ -10,32 +10,57 @@ namespace sblimp::config {
 
 namespace {
 
-// Every mapping of the tree, depth first: a key given twice is an error at
-// its second place. `path` is the dotted key path of `node` ("" at the top).
-void RefuseDuplicateKeys(const YAML::Node& node, const std::string& path,
-                         const std::string& source, int depth) {
-  if (depth > 64) return;  // yaml-cpp itself refuses deeper documents
-  if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i)
-      RefuseDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source, depth + 1);
-    return;
+// Walks the whole tree once, depth first, before any loader reads it:
+//  - a key given twice in one mapping is an error at its second place;
+//  - a tree deeper than kMaxConfigDepth is refused. An alias used inside
+//    its own anchor (`a: &x {b: *x}`) makes yaml-cpp build a cycle, which
+//    is infinitely deep: this is where it stops, so no loader recurses on it;
+//  - a tree of more than kMaxConfigNodes nodes is refused: aliases of
+//    aliases expand exponentially (a "billion laughs" file of 1 KiB).
+// `path` is the dotted key path of `node` ("" at the top).
+struct TreeWalk {
+  const std::string& source;
+  std::size_t nodes = 0;
+
+  [[noreturn]] void Refuse(const YAML::Node& node, const std::string& path,
+                           const std::string& why) const {
+    std::ostringstream msg;
+    const YAML::Mark mark = node.Mark();
+    msg << source << ":";
+    if (mark.line >= 0) msg << mark.line + 1 << ":" << mark.column + 1 << ":";
+    msg << " " << (path.empty() ? "(top)" : path) << ": " << why;
+    throw ConfigError(msg.str());
   }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> first_line;
-  for (const auto& item : node) {
-    const std::string key = item.first.IsScalar() ? item.first.Scalar() : "?";
-    const std::string at = path.empty() ? key : path + "." + key;
-    const YAML::Mark mark = item.first.Mark();
-    const auto [it, added] = first_line.emplace(key, mark.line + 1);
-    if (!added) {
-      std::ostringstream msg;
-      msg << source << ":" << mark.line + 1 << ":" << mark.column + 1 << ": " << at
-          << ": is given twice (first on line " << it->second << ")";
-      throw ConfigError(msg.str());
+
+  void Visit(const YAML::Node& node, const std::string& path, int depth) {
+    if (depth > kMaxConfigDepth)
+      Refuse(node, path, "nests deeper than " + std::to_string(kMaxConfigDepth) +
+                             " levels (an alias used inside its own anchor?)");
+    if (++nodes > kMaxConfigNodes)
+      Refuse(node, path, "the file expands to more than " + std::to_string(kMaxConfigNodes) +
+                             " values (aliases of aliases?)");
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i)
+        Visit(node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+      return;
     }
-    RefuseDuplicateKeys(item.second, at, source, depth + 1);
+    if (!node.IsMap()) return;
+    std::map<std::string, int> first_line;
+    for (const auto& item : node) {
+      const std::string key = item.first.IsScalar() ? item.first.Scalar() : "?";
+      const std::string at = path.empty() ? key : path + "." + key;
+      const YAML::Mark mark = item.first.Mark();
+      const auto [it, added] = first_line.emplace(key, mark.line + 1);
+      if (!added) {
+        std::ostringstream msg;
+        msg << source << ":" << mark.line + 1 << ":" << mark.column + 1 << ": " << at
+            << ": is given twice (first on line " << it->second << ")";
+        throw ConfigError(msg.str());
+      }
+      Visit(item.second, at, depth + 1);
+    }
   }
-}
+};
 
 }  // namespace
 
@@ -52,7 +77,7 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
     msg << source << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
     throw ConfigError(msg.str());
   }
-  RefuseDuplicateKeys(root, "", source, 0);
+  TreeWalk{source}.Visit(root, "", 0);
   return root;
 }
 

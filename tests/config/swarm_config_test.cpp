@@ -154,6 +154,20 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
        "vehicles[0].lift_loss.at_s: = -1 is outside [0, 1e+06]"},
       {"tolerance twice", head + "verdict: {missed_ticks_max: 1, missed_ticks_max: 2}\n" + one_vehicle,
        "verdict.missed_ticks_max: is given twice"},
+      // Aliases: one inside its own anchor is a cycle; aliases of aliases
+      // expand exponentially. Both are refused before any loader walks them.
+      {"alias inside its own anchor", head + "all: &layer {params: {body.mass_kg: *layer}}\n" + one_vehicle,
+       "nests deeper than 64 levels (an alias used inside its own anchor?)"},
+      {"alias bomb", head + [] {
+         std::string bomb = "bomb:\n  a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+         for (char c = 'b'; c <= 'f'; ++c) {
+           bomb += std::string("  ") + c + ": &" + c + " [";
+           for (int i = 0; i < 10; ++i) bomb += std::string(i ? ", *" : "*") + char(c - 1);
+           bomb += "]\n";
+         }
+         return bomb;
+       }() + one_vehicle,
+       "the file expands to more than 200000 values"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);

@@ -12,6 +12,7 @@
 #include <functional>
 #include <initializer_list>
 #include <set>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -25,11 +26,18 @@ struct ConfigError : std::runtime_error {
 /// [bytes] The largest config file read: a swarm of a thousand blimps is
 /// well under it; anything larger is a mistake (a log, /dev/zero).
 inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+/// [levels] The deepest nesting a config may have; sblimp's own files use 5.
+inline constexpr int kMaxConfigDepth = 64;
+/// [values] The most scalars, lists and mappings a config may expand to,
+/// aliases expanded: a thousand-blimp swarm is about 30,000.
+inline constexpr std::size_t kMaxConfigNodes = 200000;
 
 /// Parses YAML text; syntax errors become ConfigErrors naming source:line,
 /// and so does a key given twice in one mapping ("source:LINE:COLUMN:
 /// path.key: is given twice (first on line N)"), which YAML parsers keep
-/// silently. Text longer than kMaxConfigBytes is refused as a file is.
+/// silently. Text longer than kMaxConfigBytes is refused as a file is, and
+/// so is a tree deeper than kMaxConfigDepth (an alias inside its own anchor
+/// is a cycle) or larger than kMaxConfigNodes once aliases are expanded.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 /// Reads a whole file; a ConfigError when it is unreadable, not a regular
 /// file (a folder, a device, a pipe) or larger than kMaxConfigBytes.

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the CRTP decoder's libFuzzer target with clang and fuzzes it for a
-# bounded time. Usage: tests/bridge/crtp/fuzz/run.sh [SECONDS] (default 25).
+# fixed count of runs from a fixed seed, so every machine tries the same
+# inputs. Usage: tests/bridge/crtp/fuzz/run.sh [RUNS] (default 10,000,000:
+# about 20 s here; 10 minutes is a cap for hangs).
 # Fails (non-zero) on any crash, sanitizer report or property violation.
 set -euo pipefail
-seconds="${1:-25}"
+runs="${1:-10000000}"
 root="$(cd "$(dirname "$0")/../../../.." && pwd)"
 build="$root/build/fuzz"
 cxx="$(command -v clang++-14 || command -v clang++)"
@@ -26,4 +28,4 @@ seed param_toc_item '\x01\x20\x02\x05\x00\x48pm\x00vbat\x00'
 seed supervisor '\x01\x90\x8c\x1b\x00'
 seed null '\x00\xff\x05\x01'
 
-"$build/crtp_fuzz" -max_total_time="$seconds" -seed=1 -print_final_stats=1 "$corpus"
+"$build/crtp_fuzz" -runs="$runs" -max_total_time=600 -seed=1 -print_final_stats=1 "$corpus"
