@@ -227,6 +227,11 @@ struct Connection::Impl {
   bool link_has_acks = true;  // the current link's medium acks (radio), per its counters
   std::int64_t last_downlink_ns = 0;
   std::int64_t last_log_ns = 0;  // the last log record, or kConnected's start
+  // The last e-stop's packets, repeated by Poll on a link without acks:
+  // a starved SITL firmware's 5-deep receive queue has dropped one.
+  std::vector<crtp::Packet> estop_packets;
+  std::int64_t estop_repeat_until_ns = 0;
+  std::int64_t estop_last_ns = 0;
   bool ping_outstanding = false;
   std::int64_t ping_sent_ns = 0;
   std::int64_t ping_rtt_start = 0;
@@ -975,6 +980,12 @@ struct Connection::Impl {
         if (SendPacket(setpoint)) ++st.counters.setpoint_resends;
       }
     }
+    if (!estop_packets.empty() && !link_has_acks && now_ns < estop_repeat_until_ns &&
+        now_ns - estop_last_ns >= Connection::kEstopRepeat_ms * kNsPerMs) {
+      estop_last_ns = now_ns;
+      for (const crtp::Packet& p : estop_packets)
+        if (SendPacket(p)) ++st.counters.estop_resends;
+    }
     if (st.state == State::kConnected && now_ns - last_downlink_ns >= timeout_ns / 2 &&
         (!ping_outstanding ||
          now_ns - ping_sent_ns >= static_cast<std::int64_t>(opt.request_timeout_ms) * kNsPerMs)) {
@@ -1099,22 +1110,23 @@ bool Connection::SendEmergencyStop() {
   Impl& d = *impl_;
   d.setpoint_valid = false;
   if (!d.link) return false;
-  if (d.st.protocol_version >= 0) {
-    const auto enc = crtp::Encode(crtp::EmergencyStop{},
-                                  static_cast<std::uint8_t>(d.st.protocol_version));
-    const bool ok = enc.ok() && d.SendPacket(enc.value());
-    if (ok) ++d.st.counters.sent_now;
-    return ok;
-  }
-  // Protocol unknown: send both forms; each firmware ignores the one it lacks.
+  // Protocol unknown: both forms; each firmware ignores the one it lacks.
+  std::vector<std::uint8_t> versions = {crtp::kLatestProtocolVersion, std::uint8_t{11}};
+  if (d.st.protocol_version >= 0) versions = {static_cast<std::uint8_t>(d.st.protocol_version)};
+  d.estop_packets.clear();
   bool any = false;
-  for (std::uint8_t v : {crtp::kLatestProtocolVersion, std::uint8_t{11}}) {
+  for (std::uint8_t v : versions) {
     const auto enc = crtp::Encode(crtp::EmergencyStop{}, v);
-    if (enc.ok() && d.SendPacket(enc.value())) {
+    if (!enc.ok()) continue;
+    d.estop_packets.push_back(enc.value());
+    if (d.SendPacket(enc.value())) {
       ++d.st.counters.sent_now;
       any = true;
     }
   }
+  const std::int64_t now_ns = d.clock ? std::max(d.now_ns, d.clock()) : d.now_ns;
+  d.estop_last_ns = now_ns;
+  d.estop_repeat_until_ns = now_ns + static_cast<std::int64_t>(kEstopRepeatFor_ms) * kNsPerMs;
   return any;
 }
 

@@ -53,7 +53,7 @@ class ConnectionTest : public ::testing::Test {
         opened.error = "fake radio unplugged";
         return opened;
       }
-      auto l = std::make_unique<FakeLink>(&cf_);
+      auto l = std::make_unique<FakeLink>(&cf_, link_has_acks_);
       link_ = l.get();
       opened.link = std::move(l);
       return opened;
@@ -100,6 +100,7 @@ class ConnectionTest : public ::testing::Test {
   FakeCrazyflie cf_;
   FakeLink* link_ = nullptr;
   bool fail_open_ = false;
+  bool link_has_acks_ = true;  // false: the link is UDP-like
   std::int64_t t_ms_ = 1000;
   std::vector<std::int64_t> open_times_ms_;
   std::vector<ImuSample> imu_;
@@ -548,6 +549,39 @@ TEST_F(ConnectionTest, EmergencyStopUsesTheSupervisorAndClearsTheSetpoint) {
   ASSERT_TRUE(c->SendNow(crtp::ExtPos{1, 2, 0.5f}));
   EXPECT_EQ(cf_.rx.back().packet.header(), 0x6C);
   EXPECT_EQ(c->status().counters.sent_now, 2u);
+}
+
+// A radio retries the e-stop until acked; a UDP datagram may be lost (a
+// starved SITL firmware dropped one and its motors ran on), so there Poll
+// repeats it every 20 ms for 200 ms, setpoints sent meanwhile or not.
+TEST_F(ConnectionTest, EmergencyStopIsRepeatedOnlyOnALinkWithoutAcks) {
+  for (const bool acks : {true, false}) {
+    SCOPED_TRACE(acks ? "radio" : "udp");
+    link_has_acks_ = acks;
+    cf_.rx.clear();
+    auto c = Make(Opts());
+    ASSERT_TRUE(Connect(*c));
+    const auto supervisor_packets = [&] {
+      std::size_t n = 0;
+      for (const auto& r : cf_.rx) n += r.packet.port_number() == 9;
+      return n;
+    };
+    const std::size_t before = supervisor_packets();
+    ASSERT_TRUE(c->SendEmergencyStop());
+    for (int t = 0; t < 400; t += 5) {
+      if (t % 100 == 0) c->SendSetpoint(crtp::VelocityWorld{0, 0, 0.1f, 0}, t_ms_ * kMs, 300 * kMs);
+      Step(*c);
+    }
+    const std::size_t sent = supervisor_packets() - before;
+    if (acks) {
+      EXPECT_EQ(sent, 1u);
+      EXPECT_EQ(c->status().counters.estop_resends, 0u);
+    } else {
+      EXPECT_GE(sent, 9u);  // 200 ms / 20 ms, the first included
+      EXPECT_LE(sent, 11u);
+      EXPECT_EQ(c->status().counters.estop_resends, sent - 1);
+    }
+  }
 }
 
 TEST_F(ConnectionTest, EmergencyStopBeforeTheProbeSendsBothForms) {

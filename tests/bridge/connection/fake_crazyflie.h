@@ -234,11 +234,12 @@ class FakeCrazyflie {
 
 class FakeLink final : public link::CrtpLink {
  public:
-  explicit FakeLink(FakeCrazyflie* cf) : cf_(cf) {}
+  /// `has_acks` false plays a UDP link: nothing is ever acked.
+  explicit FakeLink(FakeCrazyflie* cf, bool has_acks = true) : cf_(cf) { c_.has_acks = has_acks; }
   link::LinkOutcome Send(const crtp::Packet& packet) override {
     ++c_.packets_sent;
     ++c_.attempts;
-    if (!cf_->mute) ++c_.acked;
+    if (!cf_->mute && c_.has_acks) ++c_.acked;
     cf_->OnUplink(packet);
     return link::LinkOutcome::kOk;
   }

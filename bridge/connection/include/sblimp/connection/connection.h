@@ -181,6 +181,7 @@ struct ConnectionCounters {
   std::uint64_t setpoint_resends = 0;   ///< re-sends by Poll while valid
   std::uint64_t setpoints_rejected = 0; ///< SendSetpoint/SendNow refused (encode error, no link)
   std::uint64_t sent_now = 0;           ///< SendNow / SendEmergencyStop packets
+  std::uint64_t estop_resends = 0;      ///< e-stop packets Poll repeated on a link without acks
   std::uint64_t stops_sent = 0;         ///< StopMotors packets (the destructor's included)
   std::uint64_t keepalives = 0;         ///< null packets
   std::uint64_t echo_probes = 0;        ///< null packets sent on a link without acks to measure it
@@ -304,8 +305,12 @@ class Connection {
   bool SendNow(const crtp::Message& m);
   /// Emergency stop for this firmware: supervisor port 9 (protocol >= 12) or
   /// the legacy localization packet; before the probe, both. Also clears
-  /// the setpoint so it is not re-sent.
+  /// the setpoint so it is not re-sent. On a link without acks (UDP), where
+  /// a datagram may be lost, Poll repeats it every kEstopRepeat_ms for
+  /// kEstopRepeatFor_ms; a radio retries it until acked.
   bool SendEmergencyStop();
+  static constexpr int kEstopRepeat_ms = 20;
+  static constexpr int kEstopRepeatFor_ms = 200;
 
   State state() const;
   int protocol_version() const;  ///< -1 until probed
