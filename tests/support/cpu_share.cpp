@@ -17,6 +17,18 @@ double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
+// A share from the environment variable `name`, or `fallback` when unset or
+// not a number in [0, 1].
+double ShareFromEnv(const char* name, double fallback) {
+  const char* text = std::getenv(name);
+  if (text != nullptr) {
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (end != text && v >= 0 && v <= 1) return v;
+  }
+  return fallback;
+}
+
 }  // namespace
 
 double MachineCpuShare(std::chrono::milliseconds probe) {
@@ -39,14 +51,8 @@ double MachineCpuShare(std::chrono::milliseconds probe) {
   return wall_s > 0 ? total / (static_cast<double>(cores) * wall_s) : 0.0;
 }
 
-double RealtimeMinCpuShare() {
-  const char* text = std::getenv("SBLIMP_REALTIME_MIN_CPU");
-  if (text != nullptr) {
-    char* end = nullptr;
-    const double v = std::strtod(text, &end);
-    if (end != text && v >= 0 && v <= 1) return v;
-  }
-  return 0.2;
-}
+double RealtimeMinCpuShare() { return ShareFromEnv("SBLIMP_REALTIME_MIN_CPU", 0.2); }
+
+double FirmwareMinCpuShare() { return ShareFromEnv("SBLIMP_FIRMWARE_MIN_CPU", 0.6); }
 
 }  // namespace sblimp::testing

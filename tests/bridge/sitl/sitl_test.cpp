@@ -53,13 +53,14 @@ std::string FirmwareMissing() {
 // The firmware is a real-time program: its stabilizer runs once per IMU
 // packet, which the plugin sends at 1 kHz of wall time, and starved of CPU it
 // has gone silent mid-connect. So like every wall-clock test these skip,
-// saying so, on a machine too busy for real time.
+// saying so, on a machine too busy for it (FirmwareMinCpuShare says how busy).
 #define SBLIMP_NEED_FIRMWARE()                                                      \
   do {                                                                              \
     const std::string missing = FirmwareMissing();                                  \
     if (!missing.empty())                                                           \
       GTEST_SKIP() << "the Crazyflie SITL firmware is not available: " << missing; \
-    SBLIMP_SKIP_WHEN_TOO_BUSY_FOR_REALTIME();                                       \
+    SBLIMP_SKIP_WHEN_CPU_SHARE_BELOW(::sblimp::testing::FirmwareMinCpuShare(),       \
+                                     "the Crazyflie firmware in real time");          \
   } while (0)
 
 std::int64_t SteadyNs() {
