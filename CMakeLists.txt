@@ -18,6 +18,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(common)
 add_subdirectory(core)
+add_subdirectory(address)
 add_subdirectory(config)
 if(SBLIMP_WITH_DDS)
   add_subdirectory(idl)

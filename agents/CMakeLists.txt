@@ -15,6 +15,6 @@ add_library(sblimp::agent ALIAS sblimp_agent)
 target_include_directories(sblimp_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sblimp_agent
   PUBLIC sblimp::core sblimp::idl sblimp::mission_topic
-  PRIVATE sblimp::config sblimp::physics spdlog::spdlog sblimp_warnings)
+  PRIVATE sblimp::config spdlog::spdlog sblimp_warnings)
 add_executable(sblimp-agent src/main.cpp)
 target_link_libraries(sblimp-agent PRIVATE sblimp_agent sblimp::config CLI11::CLI11 spdlog::spdlog sblimp_warnings)

@@ -16,7 +16,6 @@
 #include "sblimp/core/input_clock.h"
 #include "sblimp/core/writer_sequences.h"
 #include "sblimp/config/swarm_config.h"
-#include "sblimp/physics/world_config.h"
 #include "world_lock.h"
 
 namespace sblimp::agents {
@@ -586,12 +585,10 @@ AgentOptions AgentOptionsFromFiles(const std::string& swarm_path, std::uint16_t 
   o.flight.geofence.max_W_m = swarm.geofence_max_W_m;
   const double smallest_side = (swarm.geofence_max_W_m - swarm.geofence_min_W_m).minCoeff();
   o.flight.geofence.margin_m = std::min(o.flight.geofence.margin_m, 0.25 * smallest_side);
-  o.rotor_commands = entry->hardware_uri.empty();
-  if (entry->hardware_uri.empty() || entry->hardware.virtual_crazyflie) {
-    // A simulated vehicle: the estimator believes the world's sensor models.
-    o.flight.estimator = physics::EstimatorNoiseFor(physics::LoadWorldConfig(swarm.world_path),
-                                                   o.flight.estimator);
-  }
+  o.rotor_commands = entry->IsSimulated();
+  // What the estimator believes of its sensors comes from the swarm file
+  // (the agent never reads the world's): defaults are the default world's.
+  o.flight.estimator = entry->believed_sensors.ApplyTo(o.flight.estimator);
   o.mission = entry->mission;
   o.land_at_start = entry->land;
   return o;

@@ -7,7 +7,6 @@
 #include <variant>
 
 #include "sblimp/core/flight_computer.h"
-#include "sblimp/link/uri.h"
 
 namespace sblimp::config {
 namespace {
@@ -27,8 +26,37 @@ int IntegerOf(StrictMap& m, const std::string& key, int min, int max, int fallba
 struct Layer {
   std::vector<std::pair<const core::ParamSpec<VehicleParams>*, double>> params, true_only,
       believed_only;
+  std::vector<std::pair<double BelievedSensors::*, double>> sensors;
   std::optional<bool> restart_on_failure;
 };
+
+// One `sensors:` block: each key with its range (BelievedSensors' doc).
+struct SensorKey {
+  const char* group;
+  const char* key;
+  double min, max;
+  double BelievedSensors::*field;
+};
+constexpr SensorKey kSensorKeys[] = {
+    {"mocap", "position_noise_m", 1e-5, 1, &BelievedSensors::mocap_position_noise_m},
+    {"mocap", "attitude_noise_deg", 1e-3, 10, &BelievedSensors::mocap_attitude_noise_deg},
+    {"imu", "gyro_noise_radps", 1e-5, 1, &BelievedSensors::gyro_noise_radps},
+    {"imu", "accel_noise_mps2", 1e-4, 10, &BelievedSensors::accel_noise_mps2},
+    {"imu", "gyro_bias_walk_radps_per_sqrts", 0, 0.1,
+     &BelievedSensors::gyro_bias_walk_radps_per_sqrts},
+};
+
+void ReadSensors(StrictMap m, std::vector<std::pair<double BelievedSensors::*, double>>* out) {
+  for (const char* group : {"mocap", "imu"}) {
+    if (!m.Has(group)) continue;
+    StrictMap g = m.Map(group);
+    for (const SensorKey& k : kSensorKeys)
+      if (std::string(k.group) == group && g.Has(k.key))
+        out->emplace_back(k.field, g.Number(k.key, k.min, k.max));
+    g.Finish();
+  }
+  m.Finish();
+}
 
 // A mapping of VehicleParamTable names (dotted or nested) to numbers.
 void ReadOverrides(const YAML::Node& node, const std::string& path, const std::string& source,
@@ -51,6 +79,7 @@ Layer ReadLayer(StrictMap& m) {
                                                  : &layer.believed_only;
     ReadOverrides(m.Take(key), m.Key(key), m.source(), target);
   }
+  if (m.Has("sensors")) ReadSensors(m.Map("sensors"), &layer.sensors);
   if (m.Has("restart"))
     layer.restart_on_failure = m.Choice("restart", {"never", "on-failure"}, "never") == "on-failure";
   return layer;
@@ -63,6 +92,7 @@ void Apply(const Layer& layer, VehicleEntry* v) {
   }
   for (const auto& [spec, value] : layer.true_only) spec->ref(v->true_params) = value;
   for (const auto& [spec, value] : layer.believed_only) spec->ref(v->believed_params) = value;
+  for (const auto& [field, value] : layer.sensors) v->believed_sensors.*field = value;
   if (layer.restart_on_failure) v->restart_on_failure = *layer.restart_on_failure;
 }
 
@@ -155,6 +185,25 @@ void ReadMission(const YAML::Node& node, const std::string& path, const std::str
 }
 
 }  // namespace
+
+core::EstimatorParams BelievedSensors::ApplyTo(core::EstimatorParams base) const {
+  base.mocap_position_noise_m = mocap_position_noise_m;
+  base.mocap_attitude_noise_deg = mocap_attitude_noise_deg;
+  base.gyro_noise_radps = gyro_noise_radps;
+  base.accel_noise_mps2 = accel_noise_mps2;
+  base.gyro_bias_walk_radps_per_sqrts = gyro_bias_walk_radps_per_sqrts;
+  return base;
+}
+
+std::optional<address::LinkUri> VehicleEntry::LinkAddress() const {
+  struct Visitor {
+    std::optional<address::LinkUri> operator()(const Simulated&) const { return std::nullopt; }
+    std::optional<address::LinkUri> operator()(const VirtualCrazyflie& k) const { return k.address; }
+    std::optional<address::LinkUri> operator()(const RealCrazyflie& k) const { return k.address; }
+    std::optional<address::LinkUri> operator()(const FirmwareInTheLoop& k) const { return k.address; }
+  };
+  return std::visit(Visitor{}, kind);
+}
 
 const VehicleEntry* SwarmConfig::Find(std::uint16_t id) const {
   for (const auto& v : vehicles)
@@ -255,18 +304,29 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
     }
     if (m.Has("hardware")) {
       StrictMap hw = m.Map("hardware");
-      v.hardware_uri = hw.Text("uri");
-      if (v.hardware_uri.rfind("radio://", 0) != 0 && v.hardware_uri.rfind("udp://", 0) != 0)
+      const std::string uri_text = hw.Text("uri");
+      if (uri_text.rfind("radio://", 0) != 0 && uri_text.rfind("udp://", 0) != 0)
         hw.Fail(hw.node()["uri"], hw.Key("uri"), "must be a radio:// or udp:// URI");
-      const link::UriResult uri = link::ParseUri(v.hardware_uri);
+      const address::UriResult uri = address::ParseUri(uri_text);
       if (!uri.ok) hw.Fail(hw.node()["uri"], hw.Key("uri"), uri.error);
       HardwareLink& h = v.hardware;
+      v.kind = RealCrazyflie{uri.uri};
       if (hw.Has("virtual")) {
         const YAML::Node node = hw.Take("virtual");
-        if (!YAML::convert<bool>::decode(node, h.virtual_crazyflie))
+        const auto* udp = std::get_if<address::UdpUri>(&uri.uri);
+        bool is_virtual = false;
+        if (node.IsScalar() && node.Scalar() == "firmware") {
+          if (udp == nullptr) hw.Fail(node, hw.Key("virtual"), "firmware in the loop needs a udp:// uri");
+          // Declared (FirmwareInTheLoop) so every process already switches
+          // over it; there is no backend for it yet.
+          hw.Fail(node, hw.Key("virtual"),
+                  "the real firmware in the loop (virtual: firmware) is not yet supported");
+        }
+        if (!YAML::convert<bool>::decode(node, is_virtual))
           hw.Fail(node, hw.Key("virtual"), "must be true or false");
-        if (h.virtual_crazyflie && !std::holds_alternative<link::UdpUri>(uri.uri))
+        if (is_virtual && udp == nullptr)
           hw.Fail(node, hw.Key("virtual"), "a virtual Crazyflie needs a udp:// uri");
+        if (is_virtual) v.kind = VirtualCrazyflie{*udp};
       }
       h.setpoint = hw.Choice("setpoint", {"velocity_world", "full_state"}, "velocity_world") ==
                            "full_state"

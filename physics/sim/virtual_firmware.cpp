@@ -38,7 +38,7 @@ class VirtualCrazyflieFirmware final : public OnboardFirmware {
 
 bool HasVirtualCrazyflies(const config::SwarmConfig& swarm) {
   for (const config::VehicleEntry& v : swarm.vehicles)
-    if (!v.hardware_uri.empty() && v.hardware.virtual_crazyflie) return true;
+    if (v.IsVirtualCrazyflie()) return true;
   return false;
 }
 
@@ -46,20 +46,17 @@ std::vector<std::shared_ptr<OnboardFirmware>> AttachVirtualCrazyflies(
     const config::SwarmConfig& swarm, const physics::WorldConfig& world, SimNode* node) {
   std::vector<std::shared_ptr<OnboardFirmware>> out;
   for (const config::VehicleEntry& v : swarm.vehicles) {
-    if (v.hardware_uri.empty() || !v.hardware.virtual_crazyflie) continue;
-    const link::UriResult uri = link::ParseUri(v.hardware_uri);
-    const auto* udp = uri.ok ? std::get_if<link::UdpUri>(&uri.uri) : nullptr;
-    if (udp == nullptr)  // the swarm loader refuses this; a hand-built config may not
-      throw std::invalid_argument("vehicle " + std::to_string(v.id) +
-                                  ": a virtual Crazyflie needs a udp:// uri");
+    const auto* kind = std::get_if<config::VirtualCrazyflie>(&v.kind);
+    if (kind == nullptr) continue;
+    const address::UdpUri& udp = kind->address;
     virtual_cf::VirtualCrazyflieParams p;
     p.believed = v.believed_params;
     p.estimator = physics::EstimatorNoiseFor(world, p.estimator);
     p.radio_address_low_byte = v.id & 0xFF;
-    auto firmware = std::make_shared<VirtualCrazyflieFirmware>(*udp, p);
+    auto firmware = std::make_shared<VirtualCrazyflieFirmware>(udp, p);
     if (!firmware->ok())
       throw std::runtime_error("vehicle " + std::to_string(v.id) + ": virtual Crazyflie at " +
-                               v.hardware_uri + ": " + firmware->error());
+                               address::ToString(udp) + ": " + firmware->error());
     node->AttachFirmware(v.id, firmware);
     out.push_back(std::move(firmware));
   }

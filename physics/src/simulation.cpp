@@ -176,7 +176,7 @@ std::vector<SimBlimpSpec> SimulatedBlimps(const config::SwarmConfig& swarm) {
   for (const config::VehicleEntry& e : swarm.vehicles) {
     // Real vehicles fly in the room, not here; a virtual Crazyflie's blimp
     // flies here, driven by that firmware (sblimp-sim hosts it).
-    if (!e.hardware_uri.empty() && !e.hardware.virtual_crazyflie) continue;
+    if (!e.InSimWorld()) continue;
     SimBlimpSpec b;
     b.id = e.id;
     b.true_params = e.true_params;

@@ -20,7 +20,7 @@ else()
   set(world_mutations 1000)
 endif()
 add_executable(config_swarm_fuzz_replay swarm_config_fuzz.cpp config_fuzz_replay.cpp)
-target_link_libraries(config_swarm_fuzz_replay PRIVATE sblimp::config sblimp::physics sblimp::link
+target_link_libraries(config_swarm_fuzz_replay PRIVATE sblimp::config sblimp::physics
   sblimp_warnings)
 add_test(NAME config_swarm_fuzz_replay
          COMMAND config_swarm_fuzz_replay swarm ${swarm_mutations} ${PROJECT_SOURCE_DIR}/deploy/swarms

@@ -22,7 +22,6 @@
 
 #include "config_fuzz.h"
 #include "sblimp/config/swarm_config.h"
-#include "sblimp/link/uri.h"
 #include "sblimp/physics/swarm_check.h"
 
 namespace {
@@ -74,12 +73,17 @@ void CheckLoaded(const config::SwarmConfig& c) {
     if (v.mission) Require(static_cast<bool>(sblimp::core::Validate(*v.mission)), "mission valid");
     Require(v.lift_loss_at_s == -1 || FiniteIn(v.lift_loss_at_s, 0, 1e6), "leak time");
     Require(FiniteIn(v.lift_loss_g, 0, 100), "leak mass never negative");
-    if (v.hardware_uri.empty()) {
-      Require(!v.hardware.virtual_crazyflie, "no virtual Crazyflie without a uri");
-    } else {
-      const link::UriResult uri = link::ParseUri(v.hardware_uri);
-      Require(uri.ok, "hardware uri parses");
-      Require(!v.hardware.virtual_crazyflie || std::holds_alternative<link::UdpUri>(uri.uri),
+    const config::BelievedSensors& bs = v.believed_sensors;
+    Require(FiniteIn(bs.mocap_position_noise_m, 1e-5, 1) && FiniteIn(bs.mocap_attitude_noise_deg, 1e-3, 10) &&
+                FiniteIn(bs.gyro_noise_radps, 1e-5, 1) && FiniteIn(bs.accel_noise_mps2, 1e-4, 10) &&
+                FiniteIn(bs.gyro_bias_walk_radps_per_sqrts, 0, 0.1),
+            "believed sensors in range");
+    Require(!std::holds_alternative<config::FirmwareInTheLoop>(v.kind),
+            "firmware in the loop is refused at load");
+    if (const auto uri = v.LinkAddress()) {
+      const address::UriResult again = address::ParseUri(address::ToString(*uri));
+      Require(again.ok, "hardware uri parses");
+      Require(!v.IsVirtualCrazyflie() || std::holds_alternative<address::UdpUri>(*uri),
               "a virtual Crazyflie is udp");
       Require(v.hardware.controller >= -1 && v.hardware.controller <= 255, "controller");
       Require(v.hardware.rigid_body >= 1 && v.hardware.rigid_body <= 65535, "rigid body");
@@ -93,7 +97,9 @@ bool SameSwarm(const config::SwarmConfig& a, const config::SwarmConfig& b) {
     const auto &x = a.vehicles[i], &y = b.vehicles[i];
     if (x.id != y.id || x.start_p_W_m != y.start_p_W_m || x.start_yaw_rad != y.start_yaw_rad ||
         x.true_params.body.mass_kg != y.true_params.body.mass_kg || x.land != y.land ||
-        x.hardware_uri != y.hardware_uri)
+        x.kind.index() != y.kind.index() ||
+        (x.LinkAddress() ? address::ToString(*x.LinkAddress()) : "") !=
+            (y.LinkAddress() ? address::ToString(*y.LinkAddress()) : ""))
       return false;
   }
   return true;

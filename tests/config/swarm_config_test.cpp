@@ -68,7 +68,8 @@ TEST(SwarmConfig, LayersMergeAndTrueAndBelievedStayApart) {
   EXPECT_FALSE(b.restart_on_failure);
   EXPECT_TRUE(b.land);
   EXPECT_LT(b.lift_loss_at_s, 0);  // no leak
-  EXPECT_EQ(b.hardware_uri, "radio://0/80/2M/E7E7E7E708");
+  ASSERT_TRUE(b.IsRealCrazyflie());
+  EXPECT_EQ(address::ToString(*b.LinkAddress()), "radio://0/80/2M/E7E7E7E708");
   EXPECT_EQ(c.Find(9), nullptr);
 }
 
@@ -124,6 +125,8 @@ TEST(SwarmConfig, EachMistakeNamesFileLineAndKey) {
        "vehicles[0].hardware.uri: "},
       {"virtual radio", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: radio://0/80/2M, virtual: true}}\n",
        "vehicles[0].hardware.virtual: a virtual Crazyflie needs a udp:// uri"},
+      {"firmware in the loop", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, virtual: firmware}}\n",
+       "vehicles[0].hardware.virtual: the real firmware in the loop (virtual: firmware) is not yet supported"},
       {"bad setpoint kind", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, setpoint: rpyt}}\n",
        "vehicles[0].hardware.setpoint: must be velocity_world or full_state"},
       {"fractional controller", head + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}, hardware: {uri: udp://127.0.0.1:19850, controller: 1.5}}\n",
@@ -223,6 +226,52 @@ TEST(SwarmConfig, VerdictTolerancesAndRecorderRestart) {
   EXPECT_FALSE(set.recorder_restart_on_failure);
 }
 
+TEST(SwarmConfig, BelievedSensorsDefaultToCoreAndLayerInOrder) {
+  const core::EstimatorParams core_defaults;
+  const BelievedSensors defaults;
+  EXPECT_EQ(defaults.mocap_position_noise_m, core_defaults.mocap_position_noise_m);
+  EXPECT_EQ(defaults.mocap_attitude_noise_deg, core_defaults.mocap_attitude_noise_deg);
+  EXPECT_EQ(defaults.gyro_noise_radps, core_defaults.gyro_noise_radps);
+  EXPECT_EQ(defaults.accel_noise_mps2, core_defaults.accel_noise_mps2);
+  EXPECT_EQ(defaults.gyro_bias_walk_radps_per_sqrts, core_defaults.gyro_bias_walk_radps_per_sqrts);
+  const SwarmConfig c = ParseSwarmConfig(
+      "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n"
+      "all: {sensors: {mocap: {position_noise_m: 0.002}, imu: {gyro_noise_radps: 0.01}}}\n"
+      "types: {noisy: {sensors: {imu: {gyro_noise_radps: 0.02, accel_noise_mps2: 0.1}}}}\n"
+      "vehicles:\n"
+      "  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n"
+      "  - {id: 2, type: noisy, start: {p_W_m: [0, 0, 1]},\n"
+      "     sensors: {imu: {accel_noise_mps2: 0.2, gyro_bias_walk_radps_per_sqrts: 0}}}\n",
+      "s.yaml", "/d");
+  const BelievedSensors& one = c.Find(1)->believed_sensors;
+  EXPECT_EQ(one.mocap_position_noise_m, 0.002);
+  EXPECT_EQ(one.gyro_noise_radps, 0.01);
+  EXPECT_EQ(one.accel_noise_mps2, defaults.accel_noise_mps2);
+  const BelievedSensors& two = c.Find(2)->believed_sensors;
+  EXPECT_EQ(two.mocap_position_noise_m, 0.002);  // all's
+  EXPECT_EQ(two.gyro_noise_radps, 0.02);         // the type's beats all's
+  EXPECT_EQ(two.accel_noise_mps2, 0.2);          // the vehicle's beats the type's
+  EXPECT_EQ(two.gyro_bias_walk_radps_per_sqrts, 0.0);
+  EXPECT_EQ(c.Find(2)->true_params.body.mass_kg, core::VehicleParams{}.body.mass_kg);  // sensors are believed only
+  const core::EstimatorParams applied = two.ApplyTo(core_defaults);
+  EXPECT_EQ(applied.accel_noise_mps2, 0.2);
+  EXPECT_EQ(applied.gate_chi2, core_defaults.gate_chi2);  // the rest of the filter kept
+  const std::string head = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
+  for (const auto& [yaml, error] : std::vector<std::pair<std::string, std::string>>{
+           {"all: {sensors: {imu: {gyro_noise_radps: 0}}}\n", "all.sensors.imu.gyro_noise_radps"},
+           {"all: {sensors: {mocap: {position_noise_m: 2}}}\n", "all.sensors.mocap.position_noise_m"},
+           {"all: {sensors: {mocap: {rate_hz: 120}}}\n", "all.sensors.mocap.rate_hz"},
+           {"all: {sensors: {baro: {}}}\n", "all.sensors.baro"}}) {
+    SCOPED_TRACE(yaml);
+    try {
+      ParseSwarmConfig(head + yaml + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n", "s.yaml", "/d");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(error), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SwarmConfig, HardwareLinkDefaultsAndOverrides) {
   const std::string text =
       "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\nvehicles:\n"
@@ -232,13 +281,15 @@ TEST(SwarmConfig, HardwareLinkDefaultsAndOverrides) {
       "               controller: 7, mocap: packed, rigid_body: 12}\n";
   const SwarmConfig c = ParseSwarmConfig(text, "s.yaml", "/d");
   const HardwareLink& radio = c.vehicles[0].hardware;
-  EXPECT_FALSE(radio.virtual_crazyflie);
+  EXPECT_FALSE(c.vehicles[0].IsVirtualCrazyflie());
+  EXPECT_TRUE(c.vehicles[0].IsRealCrazyflie());
   EXPECT_EQ(radio.setpoint, HardwareLink::Setpoint::kVelocityWorld);
   EXPECT_EQ(radio.controller, -1);
   EXPECT_EQ(radio.mocap, HardwareLink::MocapRoute::kExtPose);
   EXPECT_EQ(radio.rigid_body, 3);
   const HardwareLink& sil = c.vehicles[1].hardware;
-  EXPECT_TRUE(sil.virtual_crazyflie);
+  ASSERT_TRUE(c.vehicles[1].IsVirtualCrazyflie());
+  EXPECT_EQ(std::get<VirtualCrazyflie>(c.vehicles[1].kind).address.port, 19851);
   EXPECT_EQ(sil.setpoint, HardwareLink::Setpoint::kFullState);
   EXPECT_EQ(sil.controller, 7);
   EXPECT_EQ(sil.mocap, HardwareLink::MocapRoute::kPacked);

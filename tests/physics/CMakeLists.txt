@@ -7,7 +7,7 @@ endforeach()
 # The world file: example worlds and every kind of mistake.
 sblimp_add_gtest(NAME physics_world_config_test SOURCES world_config_test.cpp LIBS sblimp::physics)
 target_compile_definitions(physics_world_config_test PRIVATE
-  SBLIMP_WORLDS_DIR="${PROJECT_SOURCE_DIR}/deploy/worlds")
+  SBLIMP_WORLDS_DIR="${PROJECT_SOURCE_DIR}/deploy/worlds" SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # sblimp-sim end to end over DDS (processes, own domain): lockstep
 # determinism with three responder processes, a killed agent counted as

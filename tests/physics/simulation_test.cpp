@@ -149,14 +149,14 @@ TEST(Simulation, SwarmFileGivesTheSimulatedVehicles) {
   sim_one.lift_loss_g = 2;
   config::VehicleEntry real_one;
   real_one.id = 5;
-  real_one.hardware_uri = "radio://0/80/2M/E7E7E7E705";
+  real_one.kind = config::RealCrazyflie{address::RadioUri{0, 80, address::DataRate::k2M,
+                                                          {0xE7, 0xE7, 0xE7, 0xE7, 0x05}}};
   config::VehicleEntry virtual_one;  // software in the loop: its blimp flies in the world
   virtual_one.id = 6;
-  virtual_one.hardware_uri = "udp://127.0.0.1:19850";
-  virtual_one.hardware.virtual_crazyflie = true;
+  virtual_one.kind = config::VirtualCrazyflie{address::UdpUri{"127.0.0.1", 19850}};
   config::VehicleEntry external_sil = virtual_one;  // an external CrazySim: not ours
   external_sil.id = 7;
-  external_sil.hardware.virtual_crazyflie = false;
+  external_sil.kind = config::RealCrazyflie{address::UdpUri{"127.0.0.1", 19850}};
   swarm.vehicles = {sim_one, real_one, virtual_one, external_sil};
   const auto blimps = SimulatedBlimps(swarm);
   ASSERT_EQ(blimps.size(), 2u);

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
+
+#include "sblimp/config/swarm_config.h"
 
 namespace sblimp::physics {
 namespace {
@@ -32,6 +35,40 @@ TEST(WorldConfig, ExampleWorldsLoadAndBuild) {
     ASSERT_TRUE(Populate(c, &world));
     EXPECT_EQ(world.NumObstacles(), e.planes + e.boxes + e.cylinders + e.windows);
   }
+}
+
+// The agent believes its swarm file's `sensors:`, not the world's file. Every
+// swarm shipped (deploy/ and the tests') must then believe exactly what
+// EstimatorNoiseFor derives from its world, as agents did when they read it.
+TEST(WorldConfig, ShippedSwarmsBelieveTheSensorNoiseTheirWorldsSimulate) {
+  int swarms = 0;
+  for (const char* dir : {"deploy/swarms", "tests"}) {
+    for (const auto& f :
+         std::filesystem::recursive_directory_iterator(std::string(SBLIMP_SOURCE_DIR) + "/" + dir)) {
+      if (f.path().extension() != ".yaml") continue;
+      config::SwarmConfig swarm;
+      WorldConfig world;
+      try {
+        swarm = config::LoadSwarmConfig(f.path().string());
+        world = LoadWorldConfig(swarm.world_path);
+      } catch (const ConfigError&) {
+        continue;  // not a swarm (a world, a sweep job, a broken fuzz seed)
+      }
+      ++swarms;
+      const core::EstimatorParams base;
+      const core::EstimatorParams from_world = EstimatorNoiseFor(world, base);
+      for (const auto& v : swarm.vehicles) {
+        SCOPED_TRACE(f.path().string() + ": vehicle " + std::to_string(v.id));
+        const core::EstimatorParams believed = v.believed_sensors.ApplyTo(base);
+        EXPECT_EQ(believed.mocap_position_noise_m, from_world.mocap_position_noise_m);
+        EXPECT_EQ(believed.mocap_attitude_noise_deg, from_world.mocap_attitude_noise_deg);
+        EXPECT_EQ(believed.gyro_noise_radps, from_world.gyro_noise_radps);
+        EXPECT_EQ(believed.accel_noise_mps2, from_world.accel_noise_mps2);
+        EXPECT_EQ(believed.gyro_bias_walk_radps_per_sqrts, from_world.gyro_bias_walk_radps_per_sqrts);
+      }
+    }
+  }
+  EXPECT_GE(swarms, 5);
 }
 
 TEST(WorldConfig, ReadsValuesAndDefaults) {

@@ -157,9 +157,9 @@ int main(int argc, char** argv) {
   }
   bool has_hardware = false, has_virtual = false, has_real = false;
   for (const config::VehicleEntry& v : swarm.vehicles) {
-    if (v.hardware_uri.empty()) continue;
-    has_hardware = true;
-    (v.hardware.virtual_crazyflie ? has_virtual : has_real) = true;
+    has_hardware = has_hardware || v.HasLink();
+    has_virtual = has_virtual || v.IsVirtualCrazyflie();
+    has_real = has_real || v.IsRealCrazyflie();
   }
   if (has_virtual && mode != "realtime") {
     std::cerr << "sblimp-launch: " << swarm_path

@@ -190,7 +190,7 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
     for (const config::VehicleEntry& v : swarm.vehicles) {
       // Simulated, or a virtual Crazyflie flown in sblimp-sim's world: the
       // world writes its mocap (one writer per topic and vehicle).
-      if (v.hardware_uri.empty() || v.hardware.virtual_crazyflie) continue;
+      if (!v.IsRealCrazyflie()) continue;
       routes.push_back(natnet::RouteEntry{v.hardware.rigid_body, v.id});
       vehicle_ids.push_back(v.id);
     }

@@ -99,20 +99,17 @@ std::vector<BridgeVehicle> HardwareVehicles(const config::SwarmConfig& swarm,
   for (const int id : only_ids) {
     const config::VehicleEntry* e =
         id >= 0 && id <= 65535 ? swarm.Find(static_cast<std::uint16_t>(id)) : nullptr;
-    if (e == nullptr || e->hardware_uri.empty())
+    if (e == nullptr || !e->HasLink())
       throw config::ConfigError(swarm.source + ": vehicles: no hardware vehicle with id " +
                                 std::to_string(id));
   }
   for (const config::VehicleEntry& e : swarm.vehicles) {
-    if (e.hardware_uri.empty()) continue;
+    const std::optional<address::LinkUri> uri = e.LinkAddress();
+    if (!uri) continue;
     if (!only_ids.empty() &&
         std::find(only_ids.begin(), only_ids.end(), static_cast<int>(e.id)) == only_ids.end())
       continue;
-    const link::UriResult uri = link::ParseUri(e.hardware_uri);
-    if (!uri.ok)  // the loader checked it; a hand-built config may not have
-      throw config::ConfigError(swarm.source + ": vehicle " + std::to_string(e.id) + ": " +
-                                uri.error);
-    out.push_back(BridgeVehicle{e.id, uri.uri, e.hardware});
+    out.push_back(BridgeVehicle{e.id, *uri, e.hardware});
   }
   return out;
 }

@@ -1,10 +1,10 @@
-#include "sblimp/link/uri.h"
+#include "sblimp/address/address.h"
 
 #include <cctype>
 #include <cstdio>
 #include <vector>
 
-namespace sblimp::link {
+namespace sblimp::address {
 namespace {
 
 // A whole-string decimal integer in [min, max].
@@ -104,4 +104,4 @@ std::string ToString(const LinkUri& uri) {
   return "udp://" + u.host + ":" + std::to_string(u.port);
 }
 
-}  // namespace sblimp::link
+}  // namespace sblimp::address

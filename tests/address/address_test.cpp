@@ -1,9 +1,9 @@
 // Link URIs: cflib's forms parse to their parts; every malformed part is named.
-#include "sblimp/link/uri.h"
+#include "sblimp/address/address.h"
 
 #include <gtest/gtest.h>
 
-namespace sblimp::link {
+namespace sblimp::address {
 namespace {
 
 TEST(LinkUri, RadioUriParsesItsParts) {
@@ -61,4 +61,4 @@ TEST(LinkUri, EachMalformedPartIsNamed) {
 }
 
 }  // namespace
-}  // namespace sblimp::link
+}  // namespace sblimp::address
