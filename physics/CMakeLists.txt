@@ -26,18 +26,33 @@ target_link_libraries(sblimp_physics
   PUBLIC sblimp::core sblimp::config
   PRIVATE PkgConfig::BULLET sblimp_warnings)
 
+# The one place physics meets the bridge (physics/firmware): the seam
+# (sblimp::firmware_seam, a header: what sblimp-sim's node knows of firmware
+# it hosts) and its backends (sblimp::onboard_firmware: the virtual
+# Crazyflie of bridge/virtual), which only sblimp-sim's main wires in.
+add_library(sblimp_firmware_seam INTERFACE)
+add_library(sblimp::firmware_seam ALIAS sblimp_firmware_seam)
+target_include_directories(sblimp_firmware_seam INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/firmware/include)
+target_link_libraries(sblimp_firmware_seam INTERFACE sblimp::physics)
+add_library(sblimp_onboard_firmware STATIC firmware/src/virtual_crazyflie_firmware.cpp)
+add_library(sblimp::onboard_firmware ALIAS sblimp_onboard_firmware)
+target_link_libraries(sblimp_onboard_firmware
+  PUBLIC sblimp::firmware_seam sblimp::config sblimp::physics
+  PRIVATE sblimp::virtual_cf sblimp_warnings)
+
 # sblimp-sim: the DDS shell around physics::Simulation (library, so tests
 # drive it in-process, and its small main).
 if(SBLIMP_WITH_DDS)
   find_package(spdlog REQUIRED)
   find_package(CLI11 REQUIRED)
-  add_library(sblimp_sim STATIC sim/sim_node.cpp sim/sim_topics.cpp sim/virtual_firmware.cpp
-    sim/world_guard.cpp)
+  add_library(sblimp_sim STATIC sim/sim_node.cpp sim/sim_topics.cpp sim/world_guard.cpp)
   add_library(sblimp::sim ALIAS sblimp_sim)
   target_include_directories(sblimp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
-  target_link_libraries(sblimp_sim PUBLIC sblimp::physics sblimp::idl PRIVATE sblimp::common sblimp::virtual_cf sblimp::link spdlog::spdlog sblimp_warnings)
+  target_link_libraries(sblimp_sim PUBLIC sblimp::physics sblimp::idl sblimp::firmware_seam
+    PRIVATE sblimp::common spdlog::spdlog sblimp_warnings)
   add_executable(sblimp-sim sim/main.cpp)
-  target_link_libraries(sblimp-sim PRIVATE sblimp_sim CLI11::CLI11 spdlog::spdlog sblimp_warnings)
+  target_link_libraries(sblimp-sim PRIVATE sblimp_sim sblimp::onboard_firmware CLI11::CLI11
+    spdlog::spdlog sblimp_warnings)
 endif()
 if(SBLIMP_WITH_DDS)
   # The smallest lockstep agent: for sblimp-sim's tests and its benchmark.

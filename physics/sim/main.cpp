@@ -15,13 +15,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <vector>
 
 #include "sblimp/config/swarm_config.h"
+#include "sblimp/firmware/virtual_crazyflie_firmware.h"
 #include "sblimp/physics/simulation.h"
 #include "sblimp/physics/swarm_check.h"
 #include "sblimp/physics/world_config.h"
 #include "sim_node.h"
-#include "virtual_firmware.h"
 #include "world_guard.h"
 
 namespace {
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
                                                      {"freerun", sim::SimMode::kFreerun}};
   sim::SimNodeOptions options;
   options.mode = modes.at(mode_name);
-  if (sim::HasVirtualCrazyflies(swarm) && options.mode != sim::SimMode::kRealtime) {
+  if (firmware::HasVirtualCrazyflies(swarm) && options.mode != sim::SimMode::kRealtime) {
     std::cerr << "sblimp-sim: " << swarm_path
               << ": virtual Crazyflies fly through the bridge in real time: use --mode realtime\n";
     return 2;
@@ -107,7 +108,9 @@ int main(int argc, char** argv) {
     dds::Participant participant(static_cast<dds_domainid_t>(domain));
     sim::WorldGuard guard(participant, g_stop);  // before any writer of the world's
     sim::SimNode node(participant, simulation, options);
-    const auto firmware = sim::AttachVirtualCrazyflies(swarm, world, &node);
+    // Firmware the world hosts (virtual Crazyflies), each behind the seam.
+    const std::vector<firmware::HostedFirmware> firmware = firmware::VirtualCrazyflies(swarm, world);
+    for (const firmware::HostedFirmware& f : firmware) node.AttachFirmware(f.vehicle_id, f.firmware);
     spdlog::info("sblimp-sim: world {}, {} blimps ({} virtual Crazyflies), {} mode, domain {}, "
                  "seed {}", world.name, simulation.num_vehicles(), firmware.size(),
                  sim::ToString(options.mode), domain, simulation.seed());

@@ -224,10 +224,7 @@ struct SimNode::Impl {
         s.header.seq = v.mocap.reserve_seq();
       }
       for (const physics::ImuSample& m : out.imu) {
-        if (v.firmware) {  // the firmware reads its IMU; the bridge publishes its log
-          v.firmware->OnImu(m);
-          continue;
-        }
+        if (v.firmware) continue;  // the firmware reads its IMU (Apply); the bridge publishes its log
         sblimp_Imu& s = v.tick_imu[v.n_imu++];
         s = sblimp_Imu{};
         ToImu(v.id, m, &s);
@@ -540,15 +537,37 @@ struct SimNode::Impl {
     }
   }
 
+  // The firmware's physics steps of the tick just simulated, (t_k - tick,
+  // t_k], each with the IMU samples delivered in it; the last is the control
+  // tick t_k, where the newest command it returned is applied (the world
+  // takes commands between ticks only; onboard_firmware.h).
+  void StepFirmware(VehicleLink& v) {
+    const std::vector<physics::ImuSample>& imu = sim.outputs(static_cast<std::size_t>(sim.index_of(v.id))).imu;
+    const std::int64_t steps = sim.steps_per_tick();
+    const std::int64_t step_ns = sim.tick_ns() / steps;
+    const std::int64_t now_ns = sim.time_ns();
+    std::optional<firmware::RotorActuation> command;
+    std::size_t next = 0;
+    for (std::int64_t j = steps - 1; j >= 0; --j) {
+      firmware::PhysicsStep step;
+      step.t_ns = now_ns - j * step_ns;
+      step.control_tick = j == 0;
+      const std::size_t first = next;
+      while (next < imu.size() && (step.control_tick || imu[next].deliver_ns <= step.t_ns)) ++next;
+      step.imu = imu.data() + first;
+      step.imu_count = next - first;
+      if (auto a = v.firmware->Step(step)) command = *a;
+    }
+    if (!command) return;  // none yet: the last command stands, the watchdog ages it
+    if (sim.Command(v.id, command->thrust_N, command->armed)) ++v.summary.commands;
+    else ++v.summary.rejected_commands;
+  }
+
   void Apply() {
     std::lock_guard<std::mutex> lock(answer_mutex);
     for (VehicleLink& v : vehicles) {
       if (v.firmware) {
-        Eigen::Vector4d thrust = Eigen::Vector4d::Zero();
-        bool armed = false;
-        v.firmware->Step(sim.time_ns(), &thrust, &armed);
-        if (sim.Command(v.id, thrust, armed)) ++v.summary.commands;
-        else ++v.summary.rejected_commands;
+        StepFirmware(v);
         continue;
       }
       if (!v.has_command) continue;

@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "sblimp/dds/dds.h"
+#include "sblimp/firmware/onboard_firmware.h"
 #include "sblimp/physics/simulation.h"
 
 namespace sblimp::sim {
@@ -143,23 +144,14 @@ struct SimRunSummary {
   std::string Json() const;
 };
 
-/// A vehicle flown by firmware inside this process (a virtual Crazyflie
-/// served over UDP, which the bridge talks to), not by RotorCommand. Per
-/// tick the node hands it the vehicle's IMU samples instead of publishing
-/// them (the bridge publishes the firmware's own IMU log, as for a real
-/// Crazyflie) and applies its actuation; RotorCommands for the vehicle are
-/// rejected and its VehicleStatus does not make the world wait. Calls come
-/// from the node's thread only.
-class OnboardFirmware {
- public:
-  virtual ~OnboardFirmware() = default;
-  /// One IMU sample of the tick just published, in order.
-  virtual void OnImu(const physics::ImuSample& sample) = 0;
-  /// Runs the firmware at sim time now_ns; its rotor thrusts (N) and armed flag.
-  virtual void Step(std::int64_t now_ns, Eigen::Vector4d* thrust_N, bool* armed) = 0;
-  /// The firmware's commander stage ("flying", "locked", ...), for the summary.
-  virtual std::string stage() const = 0;
-};
+/// A vehicle flown by firmware inside this process (firmware::
+/// OnboardFirmware, the seam; sblimp-sim's main attaches the backends), not
+/// by RotorCommand. The node hands it the vehicle's IMU samples, per
+/// physics step, instead of publishing them (the bridge publishes the
+/// firmware's own IMU log, as for a real Crazyflie) and applies the rotor
+/// command it returns; RotorCommands for the vehicle are rejected and its
+/// VehicleStatus does not make the world wait.
+using firmware::OnboardFirmware;
 
 class SimNode {
  public:

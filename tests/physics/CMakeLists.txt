@@ -9,6 +9,10 @@ sblimp_add_gtest(NAME physics_world_config_test SOURCES world_config_test.cpp LI
 target_compile_definitions(physics_world_config_test PRIVATE
   SBLIMP_WORLDS_DIR="${PROJECT_SOURCE_DIR}/deploy/worlds" SBLIMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The firmware seam's virtual-Crazyflie backend (loopback UDP, no DDS).
+sblimp_add_gtest(NAME physics_virtual_crazyflie_firmware_test
+  SOURCES firmware/virtual_crazyflie_firmware_test.cpp LIBS sblimp::onboard_firmware)
+
 # sblimp-sim end to end over DDS (processes, own domain): lockstep
 # determinism with three responder processes, a killed agent counted as
 # missed ticks, bad files exit 2.

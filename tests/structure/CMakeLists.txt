@@ -1,4 +1,5 @@
-# The architecture, checked (label `structure`, pure: no DDS, nothing run).
+# The architecture, checked (label `structure`, pure: no DDS, nothing of
+# ours run: readelf and CMake scripts).
 
 # sblimp_forbid_needed(TARGET <exe> FORBIDDEN <regex...>): a test that fails
 # when <exe> needs (ELF NEEDED) a shared library matching any regex.
@@ -19,3 +20,11 @@ endif()
 # The sweep is core plus what its job files need (YAML): no physics engine,
 # no radio, no DDS.
 sblimp_forbid_needed(TARGET sblimp-sweep FORBIDDEN ^libBullet ^libLinearMath ^libusb ^libddsc)
+
+# The direction of every `#include "sblimp/..."`: dependencies.txt says which
+# folder may include which, and why.
+add_test(NAME structure_include_direction
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DDEPENDENCIES=${CMAKE_CURRENT_SOURCE_DIR}/dependencies.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+set_tests_properties(structure_include_direction PROPERTIES LABELS structure)
