@@ -13,6 +13,7 @@ add_library(sblimp_core STATIC
   src/estimator.cpp
   src/flight_computer.cpp
   src/input_clock.cpp
+  src/onboard.cpp
 )
 add_library(sblimp::core ALIAS sblimp_core)
 target_include_directories(sblimp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -11,7 +11,6 @@ add_library(sblimp_physics STATIC
   src/sensors.cpp
   src/simulation.cpp
   src/swarm_check.cpp
-  src/watchdog.cpp
   src/wind.cpp
   src/world.cpp
   src/world_config.cpp

@@ -24,9 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPollSlice{20};
-constexpr double kLandSpeed_mps = 0.1;
-constexpr std::int64_t kStopHold_ns = 2'000'000'000;
-constexpr double kLandReached_m = 0.05;
 
 std::int64_t MonotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -338,43 +335,17 @@ struct AgentNode::Impl {
   core::Status TryOrder(const MissionOrder& order, std::int64_t t_ns) {
     if (estop) return core::Status::Reject("emergency_stop", "engaged: release it first");
     fc.ResetSupervisor();  // leaves a latched state after a released e-stop
-    landing = stopping = false;
     if (const auto* spec = std::get_if<core::TrajectorySpec>(&order.action)) {
       if (const core::Status s = fc.SetMission(*spec, t_ns); !s) {
         Count(Rejection::kOutOfRange, &rejections);
         return s;
       }
     } else if (const auto* land = std::get_if<LandAction>(&order.action)) {
-      StartLanding(land->x_W_m, land->y_W_m, t_ns);
+      fc.LandAt(land->x_W_m, land->y_W_m, t_ns);
     } else {
-      StartStop(t_ns);
+      fc.StopAndHold(t_ns);
     }
     return core::Status::Ok();
-  }
-
-  Eigen::Vector3d Here() const {
-    return last.has_estimate ? last.estimate.state.p_W_m : last.reference.p_W_m;
-  }
-
-  void StartLanding(double x, double y, std::int64_t t_ns) {
-    const double floor_z = options.flight.geofence.min_W_m.z() + options.flight.geofence.margin_m;
-    land_target = Eigen::Vector3d(x, y, floor_z);
-    core::WaypointsSpec w;
-    w.points_W_m = {Here(), land_target};
-    if ((w.points_W_m[0] - land_target).norm() < 1e-6) w.points_W_m.pop_back();
-    w.cruise_speed_mps = kLandSpeed_mps;
-    w.yaw.yaw_rad = last.reference.yaw_rad;
-    landing = fc.SetMission(w, t_ns).ok();
-    if (!landing) fc.Land();
-  }
-
-  void StartStop(std::int64_t t_ns) {
-    core::HoverSpec h;
-    h.p_W_m = Here();
-    h.yaw_rad = last.reference.yaw_rad;
-    stopping = fc.SetMission(h, t_ns).ok();
-    stop_at_ns = t_ns + kStopHold_ns;
-    if (!stopping) fc.Land();
   }
 
   void ServeTick(std::uint64_t k, std::int64_t t_ns) {
@@ -389,15 +360,6 @@ struct AgentNode::Impl {
     if (live_order) {
       ApplyOrder(live_order->order, t_ns, live_order->stamp_ns);
       live_order.reset();
-    }
-    if (landing && last.has_estimate &&
-        (last.estimate.state.p_W_m - land_target).norm() < kLandReached_m) {
-      fc.Land();
-      landing = false;
-    }
-    if (stopping && t_ns >= stop_at_ns) {
-      fc.Land();
-      stopping = false;
     }
     const core::SupervisorState before = last.supervisor.state;
     // The command goes out before the estimator's covariance work, which
@@ -512,9 +474,6 @@ struct AgentNode::Impl {
   std::optional<LiveOrder> live_order;
   std::uint32_t mission_id = 0;
   bool estop = false, estop_changed = false;
-  bool landing = false, stopping = false;
-  Eigen::Vector3d land_target = Eigen::Vector3d::Zero();
-  std::int64_t stop_at_ns = 0;
   core::FlightComputerOutput last;
   Clock::time_point last_tick_wall = Clock::now();
   AgentRunSummary summary;

@@ -1,4 +1,5 @@
 #include "sblimp/core/estimator.h"
+#include "sblimp/core/motors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -456,7 +457,7 @@ Status PoseEstimator::SetThrustCommand(const Eigen::Vector4d& u_cmd_N, bool airb
 
 void PoseEstimator::UpdateLift(const ImuMeasurement& imu, double dt) {
   if (!(dt > 0)) return;
-  const double alpha = tau_motor_s_ > 0 ? 1.0 - std::exp(-dt / tau_motor_s_) : 1.0;
+  const double alpha = MotorLagGain(tau_motor_s_, dt);
   thrust_model_N_ += alpha * (thrust_cmd_N_ - thrust_model_N_);
   if (!initialised_ || !airborne_) return;
   RigidBodyState xs;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sblimp/core/onboard.h"
+
 namespace sblimp::core {
 namespace {
 
@@ -77,6 +79,7 @@ Status FlightComputer::OnMocap(const PoseMeasurement& pose) {
 }
 
 Status FlightComputer::SetMission(const TrajectorySpec& spec, std::int64_t start_ns) {
+  landing_ = stopping_ = false;
   Trajectory t;
   if (const Status s = Trajectory::Create(spec, &t); !s) return s;
   if (start_ns < 0) return Status::Reject("start_ns", "negative");
@@ -90,6 +93,38 @@ Status FlightComputer::SetMission(const TrajectorySpec& spec, std::int64_t start
 void FlightComputer::Land() {
   mission_active_ = false;
   land_requested_ = true;
+  landing_ = stopping_ = false;
+}
+
+void FlightComputer::LandAt(double x_W_m, double y_W_m, std::int64_t now_ns) {
+  const GeofenceParams& fence = params_.geofence;
+  const Eigen::Vector3d here = last_has_estimate_ ? last_estimate_p_W_m_ : last_reference_p_W_m_;
+  const Eigen::Vector3d target(x_W_m, y_W_m, fence.min_W_m.z() + fence.margin_m);
+  WaypointsSpec path;
+  path.points_W_m = {here, target};
+  if ((here - target).norm() < 1e-6) path.points_W_m.pop_back();
+  path.cruise_speed_mps = kLandSpeed_mps;
+  path.yaw.yaw_rad = last_reference_yaw_rad_;
+  const bool flying = static_cast<bool>(SetMission(path, now_ns));
+  if (!flying) {
+    Land();
+    return;
+  }
+  landing_ = true;
+  land_target_W_m_ = target;
+}
+
+void FlightComputer::StopAndHold(std::int64_t now_ns) {
+  HoverSpec hold;
+  hold.p_W_m = last_has_estimate_ ? last_estimate_p_W_m_ : last_reference_p_W_m_;
+  hold.yaw_rad = last_reference_yaw_rad_;
+  const bool holding = static_cast<bool>(SetMission(hold, now_ns));
+  if (!holding) {
+    Land();
+    return;
+  }
+  stopping_ = true;
+  stop_at_ns_ = now_ns + kStopHold_ns;
 }
 
 void FlightComputer::SetEmergencyStop(bool asserted) {
@@ -150,6 +185,10 @@ Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* ou
   ticked_ = true;
   last_tick_ns_ = now_ns;
   ++counters_.ticks;
+  // 0. The end of a flight: a landing at its point, a stop held its time.
+  if (landing_ && last_has_estimate_ && (last_estimate_p_W_m_ - land_target_W_m_).norm() < kLandReached_m)
+    Land();
+  if (stopping_ && now_ns >= stop_at_ns_) Land();
   const VehicleParams& vp = params_.believed;
 
   // 1. Estimate (the state; its uncertainty in CompleteEstimate).
@@ -184,7 +223,8 @@ Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* ou
   out->reference = ref;
 
   // 4. Control on the estimate, the lift estimate as feedforward.
-  const double lift_ff_mps2 = -out->estimate.buoyancy_correction_N / vp.body.mass_kg;
+  const double lift_ff_mps2 =
+      LiftFeedforward_mps2(out->estimate.buoyancy_correction_N, vp.body.mass_kg);
   ControlOutput ctrl;
   bool ctrl_ok = false;
   out->velocity_setpoint = VelocitySetpoint{};
@@ -227,16 +267,14 @@ Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* ou
     u = ctrl.u_N;
   } else if (act == Actuation::kHoldLevel) {
     // Level, at rest, with the lift estimate: the thrust that floats.
-    RigidBodyState level;
-    const double yaw = out->has_estimate ? YawOf(x.q_WB) : 0.0;
-    level.q_WB = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
-    VelocitySetpoint hold;
-    hold.yaw_rad = yaw;
-    hold.a_ff_W_mps2.z() = lift_ff_mps2;
-    ControlOutput h;
-    if (controller_.inner().Update(level, hold, &h)) u = h.u_N;
+    (void)HoldLevel(controller_.inner(), out->has_estimate ? YawOf(x.q_WB) : 0.0, lift_ff_mps2, &u);
   }
   (void)estimator_.SetThrustCommand(u, act != Actuation::kOff);
+
+  last_has_estimate_ = out->has_estimate;
+  last_estimate_p_W_m_ = x.p_W_m;
+  last_reference_p_W_m_ = out->reference.p_W_m;
+  last_reference_yaw_rad_ = out->reference.yaw_rad;
 
   out->thrust_N = u;
   out->armed = act != Actuation::kOff;

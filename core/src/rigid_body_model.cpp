@@ -1,4 +1,5 @@
 #include "sblimp/core/rigid_body_model.h"
+#include "sblimp/core/motors.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -27,8 +28,7 @@ VehicleModel::VehicleModel(const VehicleParams& params) : params_(params) {
 Eigen::Vector4d VehicleModel::AppliedThrust(const RigidBodyState& x,
                                             const Eigen::Vector4d& u_cmd_N) const {
   const auto& r = params_.rotors;
-  const Eigen::Vector4d& source = r.tau_motor_s > 0 ? x.thrust_N : u_cmd_N;
-  return source.cwiseMax(r.u_min_N).cwiseMin(r.u_max_N);
+  return ClampToRotorLimits(r, r.tau_motor_s > 0 ? x.thrust_N : u_cmd_N);
 }
 
 Eigen::Vector3d VehicleModel::Drag(const Eigen::Matrix3d& R_BW, const Eigen::Vector3d& v_rel_W) const {
@@ -97,11 +97,7 @@ Status VehicleModel::Derivative(const RigidBodyState& x, const Eigen::Vector4d& 
   const Eigen::Quaterniond w_quat(0, x.w_B_radps.x(), x.w_B_radps.y(), x.w_B_radps.z());
   const Eigen::Quaterniond qdot = q * w_quat;
   dx->q_dot_wxyz = 0.5 * Eigen::Vector4d(qdot.w(), qdot.x(), qdot.y(), qdot.z());
-  const double tau = params_.rotors.tau_motor_s;
-  const Eigen::Vector4d target =
-      u_cmd_N.cwiseMax(params_.rotors.u_min_N).cwiseMin(params_.rotors.u_max_N);
-  dx->thrust_dot_Nps =
-      tau > 0 ? Eigen::Vector4d((target - x.thrust_N) / tau) : Eigen::Vector4d::Zero();
+  dx->thrust_dot_Nps = MotorLagRate_Nps(params_.rotors, x.thrust_N, u_cmd_N);
   return Status::Ok();
 }
 
@@ -117,12 +113,7 @@ Status VehicleModel::EulerStep(const RigidBodyState& x, const Eigen::Vector4d& u
   const Eigen::Vector4d q_next = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()) + dt_s * dx.q_dot_wxyz;
   next->q_WB = Eigen::Quaterniond(q_next[0], q_next[1], q_next[2], q_next[3]).normalized();
   next->w_B_radps = x.w_B_radps + dt_s * dx.w_dot_radps2;
-  // A lag faster than the step would overshoot under Euler; past dt >= tau
-  // the thrust simply reaches its target.
-  const double tau = params_.rotors.tau_motor_s;
-  const Eigen::Vector4d target =
-      u_cmd_N.cwiseMax(params_.rotors.u_min_N).cwiseMin(params_.rotors.u_max_N);
-  next->thrust_N = (tau > dt_s) ? Eigen::Vector4d(x.thrust_N + dt_s * dx.thrust_dot_Nps) : target;
+  next->thrust_N = EulerStepMotorLag_N(params_.rotors, x.thrust_N, u_cmd_N, dt_s);
   return Status::Ok();
 }
 

@@ -31,7 +31,7 @@
 
 #include "sblimp/core/params.h"
 #include "sblimp/dds/dds.h"
-#include "sblimp/physics/watchdog.h"
+#include "sblimp/core/onboard.h"
 
 namespace {
 
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     waitset.attach(vehicles.back()->mocap, static_cast<dds_attach_t>(vehicles.size() - 1));
   }
   const core::VehicleParams params;  // the default vehicle
-  const double hover_N = physics::LevelHoverThrust_N(params);
+  const double hover_N = core::LevelHoverThrust_N(params);
   const auto announce_the_ready = [&] {
     for (auto& v : vehicles) {
       if (v->announced) continue;

@@ -115,7 +115,7 @@ struct VehicleLink {
   // one whose statuses and commands count.
   std::unique_ptr<dds::SpeakerLock> agent = std::make_unique<dds::SpeakerLock>();
   std::shared_ptr<OnboardFirmware> firmware;  // null: flown by RotorCommand
-  physics::WatchdogStage watchdog = physics::WatchdogStage::kIdle;  // last seen
+  core::WatchdogStage watchdog = core::WatchdogStage::kIdle;  // last seen
   VehicleRunSummary summary;
 };
 
@@ -181,10 +181,10 @@ struct SimNode::Impl {
 
   void WatchdogEvents() {
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
-      const physics::WatchdogStage stage = sim.outputs(i).watchdog;
+      const core::WatchdogStage stage = sim.outputs(i).watchdog;
       if (stage == vehicles[i].watchdog) continue;
       vehicles[i].watchdog = stage;
-      Event(&vehicles[i], std::string("watchdog ") + physics::ToString(stage));
+      Event(&vehicles[i], std::string("watchdog ") + core::ToString(stage));
     }
   }
 
@@ -689,7 +689,7 @@ SimRunSummary SimNode::Run(std::int64_t end_ns, const std::atomic<bool>& stop) {
     v.contacts = sim.counters(i).contacts;
     v.ready_at_end = m.vehicles[i].ready;
     if (m.vehicles[i].firmware) v.firmware_stage = m.vehicles[i].firmware->stage();
-    v.watchdog = physics::ToString(sim.outputs(i).watchdog);
+    v.watchdog = core::ToString(sim.outputs(i).watchdog);
     r.vehicles.push_back(v);
   }
   return r;

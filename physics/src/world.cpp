@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "bullet.h"
+#include "sblimp/core/motors.h"
 
 namespace sblimp::physics {
 
@@ -430,15 +431,7 @@ Status World::Step(std::vector<ContactEvent>* contacts) {
     Impl::Blimp& b = *bp;
     b.body->applyCentralForce(b.force_W);
     b.body->applyTorque(b.torque_W);
-    const auto& r = b.model.params().rotors;
-    const Eigen::Vector4d target = b.u_cmd_N.cwiseMax(r.u_min_N).cwiseMin(r.u_max_N);
-    const double tau = r.tau_motor_s;
-    if (tau > dt) {
-      const Eigen::Vector4d thrust_dot_Nps = (target - b.thrust_N) / tau;
-      b.thrust_N = b.thrust_N + dt * thrust_dot_Nps;
-    } else {
-      b.thrust_N = target;
-    }
+    b.thrust_N = core::EulerStepMotorLag_N(b.model.params().rotors, b.thrust_N, b.u_cmd_N, dt);
     b.com_pre_W = b.body->getCenterOfMassPosition();
     b.v_pre_W = b.body->getLinearVelocity();
     b.w_pre_W = b.body->getAngularVelocity();

@@ -1,5 +1,5 @@
 # One test executable per core unit, each linking only sblimp_core.
-foreach(unit params allocation planar_model planar_flight planar_sweep rigid_body_model controller trajectory supervisor input_clock writer_sequences)
+foreach(unit params allocation planar_model planar_flight planar_sweep rigid_body_model controller trajectory supervisor input_clock writer_sequences onboard)
   sblimp_add_gtest(NAME core_${unit}_test SOURCES ${unit}_test.cpp
                    LIBS sblimp::core sblimp_test_allocation_counter)
 endforeach()

@@ -333,6 +333,86 @@ TEST(FlightComputer, LandTurnsTheMotorsOff) {
   EXPECT_FALSE(loop.out.mission_active);
 }
 
+// A land order flies down a straight line at 0.1 m/s to its point on the
+// fence's floor, then turns the motors off there.
+TEST(FlightComputer, LandAtFliesDownToTheFloorThenTurnsTheMotorsOff) {
+  const Eigen::Vector3d p(0.3, -0.2, 1.2);
+  ClosedLoop loop(p);
+  ASSERT_TRUE(loop.fc.SetMission(HoverAt(p), 0));
+  loop.Fly(3);
+  ASSERT_TRUE(loop.out.armed);
+  const GeofenceParams& fence = loop.fc.params().geofence;
+  const Eigen::Vector3d target(0.0, 0.1, fence.min_W_m.z() + fence.margin_m);
+  loop.fc.LandAt(target.x(), target.y(), loop.t_ns);
+  EXPECT_TRUE(loop.fc.landing());
+  const double path_m = (p - target).norm();  // 0.95 m: 9.5 s at 0.1 m/s
+  double max_speed_mps = 0, landed_s = -1, max_off_path_m = 0;
+  loop.Fly(path_m / FlightComputer::kLandSpeed_mps + 10, [&] {
+    if (landed_s < 0 && !loop.out.armed) landed_s = loop.t_s();
+    if (!loop.out.armed) return;
+    max_speed_mps = std::max(max_speed_mps, loop.x.v_W_mps.norm());
+    // Distance from the straight line between start and target.
+    const Eigen::Vector3d d = (target - p).normalized();
+    const Eigen::Vector3d r = loop.x.p_W_m - p;
+    max_off_path_m = std::max(max_off_path_m, (r - r.dot(d) * d).norm());
+  });
+  std::printf("land: %.2f m in %.1f s, top speed %.3f m/s, at most %.1f mm off the line\n", path_m,
+              landed_s - 3, max_speed_mps, 1e3 * max_off_path_m);
+  ASSERT_GT(landed_s, 0) << "the motors never went off";
+  EXPECT_FALSE(loop.fc.landing());
+  EXPECT_EQ(loop.out.supervisor.state, SupervisorState::kIdle);
+  EXPECT_FALSE(loop.out.mission_active);
+  // Off within 5 cm of the point, after the path's time at 0.1 m/s.
+  EXPECT_GT(landed_s - 3, 0.9 * path_m / FlightComputer::kLandSpeed_mps);
+  EXPECT_LT(max_speed_mps, 1.5 * FlightComputer::kLandSpeed_mps);
+  EXPECT_LT(max_off_path_m, 0.05);
+}
+
+TEST(FlightComputer, StopAndHoldHoldsWhereItIsForTwoSecondsThenTurnsTheMotorsOff) {
+  CircleSpec c;
+  c.center_W_m = Eigen::Vector3d(0, 0, 1.2);
+  c.radius_m = 1.0;
+  c.speed_mps = 0.1;
+  ClosedLoop loop(Eigen::Vector3d(1.0, 0, 1.2));
+  ASSERT_TRUE(loop.fc.SetMission(c, 0));
+  loop.Fly(5);
+  ASSERT_TRUE(loop.out.armed);
+  const Eigen::Vector3d here = loop.out.estimate.state.p_W_m;
+  const std::int64_t stop_ns = loop.t_ns;
+  loop.fc.StopAndHold(stop_ns);
+  EXPECT_TRUE(loop.fc.stopping());
+  double max_drift_m = 0;
+  std::int64_t off_ns = -1;
+  loop.Fly(3, [&] {
+    if (off_ns < 0 && !loop.out.armed) off_ns = loop.t_ns;
+    if (loop.out.armed) max_drift_m = std::max(max_drift_m, (loop.x.p_W_m - here).norm());
+  });
+  std::printf("stop: held within %.1f mm for %.3f s\n", 1e3 * max_drift_m,
+              static_cast<double>(off_ns - stop_ns) * 1e-9);
+  EXPECT_LT(max_drift_m, 0.04);  // it was moving at 0.1 m/s (27 mm here)
+  // Off on the first tick kStopHold_ns after the order (one tick a ms).
+  EXPECT_GE(off_ns - stop_ns, FlightComputer::kStopHold_ns);
+  EXPECT_LE(off_ns - stop_ns, FlightComputer::kStopHold_ns + kMsNs);
+  EXPECT_FALSE(loop.fc.stopping());
+}
+
+// A new mission cancels a landing under way: the blimp flies it, and the
+// landing's end never turns the motors off.
+TEST(FlightComputer, ANewMissionCancelsALandingUnderWay) {
+  const Eigen::Vector3d p(0, 0, 1.0);
+  ClosedLoop loop(p);
+  ASSERT_TRUE(loop.fc.SetMission(HoverAt(p), 0));
+  loop.Fly(2);
+  loop.fc.LandAt(0, 0, loop.t_ns);
+  loop.Fly(2);
+  ASSERT_TRUE(loop.fc.landing());
+  ASSERT_TRUE(loop.fc.SetMission(HoverAt(Eigen::Vector3d(0, 0, 0.8)), loop.t_ns));
+  EXPECT_FALSE(loop.fc.landing());
+  loop.Fly(15);
+  EXPECT_TRUE(loop.out.armed);
+  EXPECT_NEAR(loop.x.p_W_m.z(), 0.8, 0.02);
+}
+
 // The agent sends TickCommand's command before CompleteEstimate: the
 // command must not depend on whether, or when, the estimate is completed.
 TEST(FlightComputer, TickCommandGivesTicksCommandBitForBit) {

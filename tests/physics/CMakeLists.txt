@@ -1,6 +1,6 @@
 # physics/: the Bullet world against core's model, contacts, determinism;
-# the sensor models and their random streams, the command watchdog, the wind.
-foreach(unit obstacles world contact sensors watchdog wind simulation)
+# the sensor models and their random streams, the wind.
+foreach(unit obstacles world contact sensors wind simulation)
   sblimp_add_gtest(NAME physics_${unit}_test SOURCES ${unit}_test.cpp LIBS sblimp::physics)
 endforeach()
 

@@ -55,23 +55,23 @@ TEST(Simulation, TickProducesTheSensorRatesAndTheTruthAtItsEnd) {
 TEST(Simulation, WatchdogStagesInSimTime) {
   Simulation sim(OpenAir(), Blimps(1), 5);
   ASSERT_TRUE(sim.Command(1, Eigen::Vector4d::Constant(0.05), true));
-  const double hover_N = LevelHoverThrust_N(sim.true_params(0));
+  const double hover_N = core::LevelHoverThrust_N(sim.true_params(0));
   auto advance_to_ms = [&](std::int64_t ms) {
     while (sim.time_ns() < ms * 1'000'000) ASSERT_TRUE(sim.AdvanceTick());
   };
   advance_to_ms(490);
-  EXPECT_EQ(sim.outputs(0).watchdog, WatchdogStage::kCommanded);
+  EXPECT_EQ(sim.outputs(0).watchdog, core::WatchdogStage::kCommanded);
   EXPECT_NEAR(sim.outputs(0).truth.thrust_N(0), 0.05, 0.005);  // motor lag settled
   advance_to_ms(510);
-  EXPECT_EQ(sim.outputs(0).watchdog, WatchdogStage::kLevelHover);
+  EXPECT_EQ(sim.outputs(0).watchdog, core::WatchdogStage::kLevelHover);
   advance_to_ms(1990);
-  EXPECT_EQ(sim.outputs(0).watchdog, WatchdogStage::kLevelHover);
+  EXPECT_EQ(sim.outputs(0).watchdog, core::WatchdogStage::kLevelHover);
   EXPECT_NEAR(sim.outputs(0).truth.thrust_N(0), hover_N, 1e-4);
   advance_to_ms(2010);
-  EXPECT_EQ(sim.outputs(0).watchdog, WatchdogStage::kLocked);
+  EXPECT_EQ(sim.outputs(0).watchdog, core::WatchdogStage::kLocked);
   ASSERT_TRUE(sim.Command(1, Eigen::Vector4d::Constant(0.05), true));  // refused: locked
   advance_to_ms(2500);
-  EXPECT_EQ(sim.outputs(0).watchdog, WatchdogStage::kLocked);
+  EXPECT_EQ(sim.outputs(0).watchdog, core::WatchdogStage::kLocked);
   EXPECT_LT(sim.outputs(0).truth.thrust_N.maxCoeff(), 1e-6);
   EXPECT_EQ(sim.counters(0).refused_while_locked, 1);
 }

@@ -81,7 +81,7 @@ TEST(WorldConfig, ReadsSensorsGustsAndWatchdog) {
   EXPECT_EQ(c.watchdog.stop_after_ns, 1'500'000'000);
   const WorldConfig d = ParseWorldConfig("name: t\n", "inline.yaml");
   EXPECT_EQ(d.imu.rate_hz, ImuParams{}.rate_hz);
-  EXPECT_EQ(d.watchdog.stop_after_ns, WatchdogParams{}.stop_after_ns);
+  EXPECT_EQ(d.watchdog.stop_after_ns, core::WatchdogParams{}.stop_after_ns);
 }
 
 TEST(WorldConfig, EachMistakeNamesFileLineAndKey) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sblimp/core/onboard.h"
 #include "sblimp/crtp/quantize.h"
 
 namespace sblimp::virtual_cf {
@@ -852,13 +853,16 @@ Stage VirtualCrazyflie::WatchdogStage(std::int64_t now_ns) {
   if (locked_) return Stage::kLocked;
   if (!has_setpoint_) return Stage::kIdle;
   if (stop_ || param_values_[ParamIndex(ParamVar::kStop)] != 0) return Stage::kStopped;
-  const std::int64_t age_ns = now_ns - setpoint_valid_from_ns_;
-  if (age_ns >= SecondsToNs(params_.motors_off_after_s)) {
-    locked_ = true;  // supervisor.c: locked until a reboot
-    return Stage::kLocked;
+  core::WatchdogParams timing;
+  timing.level_after_ns = SecondsToNs(params_.hold_after_s);
+  timing.stop_after_ns = SecondsToNs(params_.motors_off_after_s);
+  switch (core::StageForAge(now_ns - setpoint_valid_from_ns_, timing)) {
+    case core::WatchdogStage::kLocked:
+      locked_ = true;  // supervisor.c: locked until a reboot
+      return Stage::kLocked;
+    case core::WatchdogStage::kLevelHover: return Stage::kLevel;
+    default: return Stage::kFlying;
   }
-  if (age_ns >= SecondsToNs(params_.hold_after_s)) return Stage::kLevel;
-  return Stage::kFlying;
 }
 
 Actuation VirtualCrazyflie::Step(std::int64_t now_ns) {
@@ -877,17 +881,13 @@ Actuation VirtualCrazyflie::Step(std::int64_t now_ns) {
   core::EstimatorOutput est;
   const bool est_ok = static_cast<bool>(estimator_.Estimate(now_ns, &est));
   const double lift_ff_mps2 =
-      est_ok ? -est.buoyancy_correction_N / believed_.body.mass_kg : 0.0;
+      est_ok ? core::LiftFeedforward_mps2(est.buoyancy_correction_N, believed_.body.mass_kg) : 0.0;
 
   // Hover thrust from a level state at rest: what holds without an estimate.
   auto hover = [&](double yaw_rad) {
-    core::RigidBodyState level;
-    level.q_WB = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
-    core::VelocitySetpoint sp;
-    sp.yaw_rad = yaw_rad;
-    sp.a_ff_W_mps2.z() = lift_ff_mps2;
-    core::ControlOutput h;
-    return velocity_.Update(level, sp, &h) ? h.u_N : Eigen::Vector4d::Zero().eval();
+    Eigen::Vector4d h;
+    (void)core::HoldLevel(velocity_, yaw_rad, lift_ff_mps2, &h);
+    return h;
   };
 
   Eigen::Vector4d u = Eigen::Vector4d::Zero();

@@ -21,7 +21,9 @@
 ///
 /// Inputs between ticks: OnImu, OnMocap (the estimator's measurements),
 /// SetMission(spec, start_ns) (arms and flies), Land() (back to idle, motors
-/// off), SetEmergencyStop(bool) (level; latches the motors off until
+/// off), LandAt(x, y) and StopAndHold() (the end of a flight, sequenced:
+/// fly down to the floor, or hold where it is, then Land()),
+/// SetEmergencyStop(bool) (level; latches the motors off until
 /// ResetSupervisor() with the estop released).
 /// Output per tick: FlightComputerOutput (thrusts, armed, the velocity
 /// setpoint hardware with the on-board SBlimp controller takes, reference,
@@ -114,10 +116,33 @@ class FlightComputer {
 
   /// Fly `spec` from start_ns on (before it, hold its first point).
   /// Requests arm and fly; the supervisor takes off once the inputs are
-  /// fresh. Rejects an invalid spec (the old mission, if any, stays).
+  /// fresh. Rejects an invalid spec (the old mission, if any, stays). Either
+  /// way it cancels a LandAt or StopAndHold under way.
   Status SetMission(const TrajectorySpec& spec, std::int64_t start_ns);
-  /// Ends the mission: the supervisor goes to idle, motors off.
+  /// Ends the mission: the supervisor goes to idle, motors off. Cancels a
+  /// LandAt or StopAndHold under way.
   void Land();
+
+  /// [m/s] a landing's descent speed along its straight path.
+  static constexpr double kLandSpeed_mps = 0.1;
+  /// [m] a landing ends (Land()) once the estimate is this near its point.
+  static constexpr double kLandReached_m = 0.05;
+  /// [ns] a stop holds where it is this long, then ends (Land()).
+  static constexpr std::int64_t kStopHold_ns = 2'000'000'000;
+
+  /// Lands at (x_W_m, y_W_m): flies a straight line from where the blimp is
+  /// (its estimate at the last tick, else the reference) to that point on
+  /// the fence's floor (min z + margin) at kLandSpeed_mps, at the last
+  /// reference yaw; the first tick whose previous estimate is within
+  /// kLandReached_m of the point calls Land(). When that path is refused,
+  /// Land() at once. A new mission or Land() cancels it.
+  void LandAt(double x_W_m, double y_W_m, std::int64_t now_ns);
+  /// Stops: holds where the blimp is, at the last reference yaw, and the
+  /// first tick kStopHold_ns after now_ns calls Land(). When the hold is
+  /// refused, Land() at once. A new mission or Land() cancels it.
+  void StopAndHold(std::int64_t now_ns);
+  bool landing() const { return landing_; }
+  bool stopping() const { return stopping_; }
   /// Asserted: motors off now, latched; released: still off until
   /// ResetSupervisor().
   void SetEmergencyStop(bool asserted);
@@ -156,6 +181,16 @@ class FlightComputer {
   bool land_requested_ = false;
   bool estop_ = false;
   bool reset_requested_ = false;
+  // The end of a flight under way (LandAt, StopAndHold).
+  bool landing_ = false;
+  bool stopping_ = false;
+  Eigen::Vector3d land_target_W_m_ = Eigen::Vector3d::Zero();
+  std::int64_t stop_at_ns_ = 0;
+  // The last tick's output that the sequences start from and end on.
+  bool last_has_estimate_ = false;
+  Eigen::Vector3d last_estimate_p_W_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_reference_p_W_m_ = Eigen::Vector3d::Zero();
+  double last_reference_yaw_rad_ = 0.0;
   SupervisorMemory memory_;
   std::int64_t last_tick_ns_ = 0;
   bool ticked_ = false;

@@ -2,7 +2,7 @@
 /// @file
 /// Simulation: the world of one sblimp-sim run, stepped one control tick at
 /// a time. It owns the Bullet World, each blimp's sensors (MocapModel,
-/// ImuModel) and firmware watchdog (CommandWatchdog), and the wind
+/// ImuModel) and firmware watchdog (core::CommandWatchdog), and the wind
 /// (WindField), and wires them together in sim time. No DDS, no clock:
 /// sblimp-sim's node (physics/sim/) is the shell that publishes what a tick
 /// produced and feeds back the rotor commands.
@@ -46,7 +46,7 @@
 #include "sblimp/core/rigid_body_model.h"
 #include "sblimp/core/status.h"
 #include "sblimp/physics/sensors.h"
-#include "sblimp/physics/watchdog.h"
+#include "sblimp/core/onboard.h"
 #include "sblimp/physics/wind.h"
 #include "sblimp/physics/world.h"
 #include "sblimp/physics/world_config.h"
@@ -72,7 +72,7 @@ struct VehicleTickOutputs {
   core::RigidBodyState truth;                          ///< at t_k+1
   Eigen::Vector3d accel_W_mps2 = Eigen::Vector3d::Zero();  ///< over the last step
   Eigen::Vector3d wind_W_mps = Eigen::Vector3d::Zero();    ///< at t_k+1
-  WatchdogStage watchdog = WatchdogStage::kIdle;           ///< at t_k+1
+  core::WatchdogStage watchdog = core::WatchdogStage::kIdle;           ///< at t_k+1
 };
 
 /// Counters of one vehicle over the whole run.
@@ -124,7 +124,7 @@ class Simulation {
     core::VehicleParams params;
     MocapModel mocap;
     ImuModel imu;
-    CommandWatchdog watchdog;
+    core::CommandWatchdog watchdog;
     std::int64_t lift_loss_at_ns;
     double lift_loss_N;
     VehicleTickOutputs out;

@@ -44,7 +44,7 @@
 #include "sblimp/core/estimator.h"
 #include "sblimp/physics/obstacles.h"
 #include "sblimp/physics/sensors.h"
-#include "sblimp/physics/watchdog.h"
+#include "sblimp/core/onboard.h"
 #include "sblimp/physics/wind.h"
 #include "sblimp/physics/world.h"
 
@@ -74,7 +74,7 @@ struct WorldConfig {
   WindParams wind;          ///< mean_W_mps from the file's wind_W_mps, plus the gusts
   MocapParams mocap;        ///< every blimp's motion capture
   ImuParams imu;            ///< every blimp's IMU
-  WatchdogParams watchdog;  ///< every blimp's firmware command watchdog
+  core::WatchdogParams watchdog;  ///< every blimp's firmware command watchdog
   /// [ns] the physics step, 1e9 / physics_hz rounded (exact for the
   /// rates that divide 1e9, e.g. 1 kHz).
   std::int64_t physics_step_ns() const;

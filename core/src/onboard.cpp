@@ -1,13 +1,12 @@
-#include "sblimp/physics/watchdog.h"
+#include "sblimp/core/onboard.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace sblimp::physics {
-
-using core::Status;
+namespace sblimp::core {
 
 Status WatchdogParams::Validate() const {
   if (level_after_ns <= 0) return Status::Reject("level_after_ns", "must be > 0");
@@ -26,21 +25,40 @@ const char* ToString(WatchdogStage stage) {
   return "unknown";
 }
 
-double LevelHoverThrust_N(const core::VehicleParams& v) {
+WatchdogStage StageForAge(std::int64_t age_ns, const WatchdogParams& params) {
+  if (age_ns >= params.stop_after_ns) return WatchdogStage::kLocked;
+  if (age_ns >= params.level_after_ns) return WatchdogStage::kLevelHover;
+  return WatchdogStage::kCommanded;
+}
+
+double LevelHoverThrust_N(const VehicleParams& v) {
   const double weight_N = v.body.mass_kg * v.body.gravity_mps2 - v.buoyancy.f_b_N;
-  const double each_N = weight_N / (4.0 * std::cos(v.geometry.eta_deg * core::kDegToRad));
+  const double each_N = weight_N / (4.0 * std::cos(v.geometry.eta_deg * kDegToRad));
   return std::clamp(each_N, v.rotors.u_min_N, v.rotors.u_max_N);
 }
 
-CommandWatchdog::CommandWatchdog(const WatchdogParams& params, const core::VehicleParams& vehicle)
+Status HoldLevel(const VelocityController& inner, double yaw_rad, double lift_ff_mps2,
+                 Eigen::Vector4d* u_N) {
+  RigidBodyState level;
+  level.q_WB = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
+  VelocitySetpoint hold;
+  hold.yaw_rad = yaw_rad;
+  hold.a_ff_W_mps2.z() = lift_ff_mps2;
+  ControlOutput h;
+  const Status s = inner.Update(level, hold, &h);
+  *u_N = s ? h.u_N : Eigen::Vector4d::Zero();
+  return s;
+}
+
+CommandWatchdog::CommandWatchdog(const WatchdogParams& params, const VehicleParams& vehicle)
     : params_(params), hover_N_(0.0) {
   const Status s = params_.Validate();
   if (!s)
     throw std::invalid_argument(std::string("invalid watchdog parameters: ") + s.field() + ": " +
                                 s.reason());
-  const auto errors = core::Validate(vehicle);
+  const auto errors = Validate(vehicle);
   if (!errors.empty())
-    throw std::invalid_argument("invalid vehicle parameters: " + core::Describe(errors));
+    throw std::invalid_argument("invalid vehicle parameters: " + Describe(errors));
   hover_N_ = LevelHoverThrust_N(vehicle);
 }
 
@@ -48,13 +66,7 @@ void CommandWatchdog::Age(std::int64_t now_ns) {
   have_now_ = true;
   last_now_ns_ = now_ns;
   if (stage_ == WatchdogStage::kIdle || stage_ == WatchdogStage::kLocked) return;
-  const std::int64_t age_ns = now_ns - last_cmd_ns_;
-  if (age_ns >= params_.stop_after_ns)
-    stage_ = WatchdogStage::kLocked;
-  else if (age_ns >= params_.level_after_ns)
-    stage_ = WatchdogStage::kLevelHover;
-  else
-    stage_ = WatchdogStage::kCommanded;
+  stage_ = StageForAge(now_ns - last_cmd_ns_, params_);
 }
 
 Status CommandWatchdog::OnCommand(std::int64_t now_ns, const Eigen::Vector4d& thrust_N) {
@@ -90,4 +102,4 @@ void CommandWatchdog::Reset() {
   have_now_ = false;
 }
 
-}  // namespace sblimp::physics
+}  // namespace sblimp::core

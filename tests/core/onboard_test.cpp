@@ -1,6 +1,10 @@
-// The firmware-like command watchdog: its stages at their exact boundaries
-// in sim time, recovery, the latched lock, and rejected input.
-#include "sblimp/physics/watchdog.h"
+// What the firmware does with a blimp, written once (onboard.h): the
+// command watchdog's stages at their exact boundaries in sim time,
+// recovery, the latched lock and rejected input; the hover thrust, in
+// closed form and through the controller, held equal; the lift
+// feedforward's sign. And the rotors as a physical system (motors.h).
+#include "sblimp/core/onboard.h"
+#include "sblimp/core/motors.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace sblimp::physics {
+namespace sblimp::core {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -29,7 +33,7 @@ Probe At(CommandWatchdog* w, std::int64_t t_ns) {
 }
 
 TEST(Watchdog, HoverThrustFromParameters) {
-  core::VehicleParams v;  // m 0.06 kg, f_b 0.55 N, eta 45 deg
+  VehicleParams v;  // m 0.06 kg, f_b 0.55 N, eta 45 deg
   const double expected = (0.06 * 9.81 - 0.55) / (4 * std::cos(core::kPi / 4));
   EXPECT_NEAR(LevelHoverThrust_N(v), expected, 1e-15);
   EXPECT_NEAR(LevelHoverThrust_N(v), 0.013647, 1e-6);
@@ -40,14 +44,14 @@ TEST(Watchdog, HoverThrustFromParameters) {
 }
 
 TEST(Watchdog, NothingConnectedMeansRotorsOff) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   const Probe p = At(&w, 5'000 * kMs);
   EXPECT_EQ(p.stage, WatchdogStage::kIdle);
   EXPECT_EQ(p.rotor_N, Eigen::Vector4d::Zero());
 }
 
 TEST(Watchdog, StagesAtExactBoundaries) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   const std::int64_t t0 = 3 * kMs;  // the command arrives at 3 ms
   ASSERT_TRUE(w.OnCommand(t0, kCmd).ok());
   const Eigen::Vector4d hover = Eigen::Vector4d::Constant(w.hover_thrust_N());
@@ -76,7 +80,7 @@ TEST(Watchdog, StagesAtExactBoundaries) {
 }
 
 TEST(Watchdog, EveryMillisecondStepAgreesWithTheBoundaries) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   for (std::int64_t ms = 0; ms <= 2500; ++ms) {
     const Probe p = At(&w, ms * kMs);
@@ -88,7 +92,7 @@ TEST(Watchdog, EveryMillisecondStepAgreesWithTheBoundaries) {
 }
 
 TEST(Watchdog, FreshCommandRestoresFromLevelHover) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   EXPECT_EQ(At(&w, 1500 * kMs).stage, WatchdogStage::kLevelHover);
   const Eigen::Vector4d next(0.1, 0.1, 0.1, 0.1);
@@ -104,7 +108,7 @@ TEST(Watchdog, FreshCommandRestoresFromLevelHover) {
 }
 
 TEST(Watchdog, LockedStaysStoppedUntilReset) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   EXPECT_EQ(At(&w, 2000 * kMs).stage, WatchdogStage::kLocked);
   ASSERT_TRUE(w.OnCommand(2100 * kMs, kCmd).ok());  // refused, as the firmware's lock
@@ -121,7 +125,7 @@ TEST(Watchdog, LockedStaysStoppedUntilReset) {
 }
 
 TEST(Watchdog, LockIsLatchedEvenWithoutUpdatesDuringTheSilence) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   // No Update for 2 s: the next command finds the vehicle locked.
   ASSERT_TRUE(w.OnCommand(2000 * kMs, kCmd).ok());
@@ -130,7 +134,7 @@ TEST(Watchdog, LockIsLatchedEvenWithoutUpdatesDuringTheSilence) {
 }
 
 TEST(Watchdog, NonFiniteCommandIsRejectedAndTheLastOneStays) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   const auto s = w.OnCommand(400 * kMs, Eigen::Vector4d(0.1, kNaN, 0.1, 0.1));
   EXPECT_FALSE(s.ok());
@@ -145,7 +149,7 @@ TEST(Watchdog, NonFiniteCommandIsRejectedAndTheLastOneStays) {
 }
 
 TEST(Watchdog, TimeGoingBackwardsIsRejected) {
-  CommandWatchdog w(WatchdogParams{}, core::VehicleParams{});
+  CommandWatchdog w(WatchdogParams{}, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(100 * kMs, kCmd).ok());
   Eigen::Vector4d u;
   EXPECT_STREQ(w.Update(99 * kMs, &u).field(), "now_ns");
@@ -162,8 +166,8 @@ TEST(Watchdog, ValidateNamesEachBadField) {
   p = {};
   p.stop_after_ns = p.level_after_ns;
   EXPECT_STREQ(p.Validate().field(), "stop_after_ns");
-  EXPECT_THROW(CommandWatchdog(p, core::VehicleParams{}), std::invalid_argument);
-  core::VehicleParams bad;
+  EXPECT_THROW(CommandWatchdog(p, VehicleParams{}), std::invalid_argument);
+  VehicleParams bad;
   bad.body.mass_kg = kNaN;
   EXPECT_THROW(CommandWatchdog(WatchdogParams{}, bad), std::invalid_argument);
 }
@@ -172,7 +176,7 @@ TEST(Watchdog, ThresholdsAreParameters) {
   WatchdogParams p;
   p.level_after_ns = 100 * kMs;
   p.stop_after_ns = 300 * kMs;
-  CommandWatchdog w(p, core::VehicleParams{});
+  CommandWatchdog w(p, VehicleParams{});
   ASSERT_TRUE(w.OnCommand(0, kCmd).ok());
   EXPECT_EQ(At(&w, 99 * kMs).stage, WatchdogStage::kCommanded);
   EXPECT_EQ(At(&w, 100 * kMs).stage, WatchdogStage::kLevelHover);
@@ -180,5 +184,72 @@ TEST(Watchdog, ThresholdsAreParameters) {
   EXPECT_STREQ(ToString(WatchdogStage::kLocked), "locked");
 }
 
+TEST(Watchdog, StageForAgeAtItsExactBoundaries) {
+  const WatchdogParams p;  // 500 ms, 2000 ms
+  EXPECT_EQ(StageForAge(-1 * kMs, p), WatchdogStage::kCommanded);  // valid until later
+  EXPECT_EQ(StageForAge(p.level_after_ns - 1, p), WatchdogStage::kCommanded);
+  EXPECT_EQ(StageForAge(p.level_after_ns, p), WatchdogStage::kLevelHover);
+  EXPECT_EQ(StageForAge(p.stop_after_ns - 1, p), WatchdogStage::kLevelHover);
+  EXPECT_EQ(StageForAge(p.stop_after_ns, p), WatchdogStage::kLocked);
+}
+
+// The world's level hover is the closed form; the flight computer and the
+// virtual Crazyflie hold level through the controller. They are one thrust,
+// at every yaw and for vehicles light and heavy.
+TEST(Hover, TheClosedFormAndTheControllersLevelHoldAgree) {
+  for (const double f_b_N : {0.45, 0.55, 0.58}) {
+    VehicleParams v;
+    v.buoyancy.f_b_N = f_b_N;
+    const VelocityController inner(v);
+    for (const double yaw_rad : {0.0, 0.7, -2.5}) {
+      Eigen::Vector4d u;
+      ASSERT_TRUE(HoldLevel(inner, yaw_rad, 0.0, &u));
+      for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(u[i], LevelHoverThrust_N(v), 1e-12) << "f_b " << f_b_N << " yaw " << yaw_rad;
+    }
+  }
+}
+
+// More lift than believed (a positive correction) must push down: the
+// thrust drops by the correction shared over four tilted rotors.
+TEST(Hover, TheLiftFeedforwardCancelsTheObserversCorrection) {
+  const VehicleParams v;
+  const VelocityController inner(v);
+  const double correction_N = 0.004;
+  EXPECT_DOUBLE_EQ(LiftFeedforward_mps2(correction_N, v.body.mass_kg), -correction_N / 0.06);
+  Eigen::Vector4d plain, lighter;
+  ASSERT_TRUE(HoldLevel(inner, 0.0, 0.0, &plain));
+  ASSERT_TRUE(HoldLevel(inner, 0.0, LiftFeedforward_mps2(correction_N, v.body.mass_kg), &lighter));
+  const double cos_eta = std::cos(v.geometry.eta_deg * kDegToRad);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(plain[i] - lighter[i], correction_N / (4 * cos_eta), 1e-12);
+}
+
+TEST(Hover, ARefusedHoldGivesZeroThrust) {
+  const VelocityController inner{VehicleParams{}};
+  Eigen::Vector4d u = Eigen::Vector4d::Constant(1.0);
+  EXPECT_FALSE(HoldLevel(inner, kNaN, 0.0, &u));
+  EXPECT_EQ(u, Eigen::Vector4d::Zero());
+}
+
+TEST(Motors, TheLagApproachesTheClampedCommandAndAFastOneReachesIt) {
+  VehicleRotors r;  // [0, 0.15] N, tau 30 ms
+  const Eigen::Vector4d thrust(0.01, 0.01, 0.01, 0.01), cmd(0.2, -0.1, 0.05, 0.01);
+  EXPECT_EQ(ClampToRotorLimits(r, cmd), Eigen::Vector4d(0.15, 0.0, 0.05, 0.01));
+  const Eigen::Vector4d rate = MotorLagRate_Nps(r, thrust, cmd);
+  EXPECT_NEAR(rate[0], (0.15 - 0.01) / 0.03, 1e-12);
+  EXPECT_NEAR(rate[1], (0.0 - 0.01) / 0.03, 1e-12);
+  EXPECT_EQ(rate[3], 0.0);
+  const Eigen::Vector4d next = EulerStepMotorLag_N(r, thrust, cmd, 1e-3);
+  EXPECT_NEAR(next[0], 0.01 + 1e-3 * (0.15 - 0.01) / 0.03, 1e-15);
+  // A step at least as long as the lag lands on the clamped command.
+  EXPECT_EQ(EulerStepMotorLag_N(r, thrust, cmd, 0.03), ClampToRotorLimits(r, cmd));
+  r.tau_motor_s = 0;  // no lag at all
+  EXPECT_EQ(MotorLagRate_Nps(r, thrust, cmd), Eigen::Vector4d::Zero());
+  EXPECT_EQ(EulerStepMotorLag_N(r, thrust, cmd, 1e-3), ClampToRotorLimits(r, cmd));
+  // The observer's exact gain: 1 - e^-1 after one time constant, 1 without a lag.
+  EXPECT_NEAR(MotorLagGain(0.03, 0.03), 1.0 - std::exp(-1.0), 1e-15);
+  EXPECT_EQ(MotorLagGain(0.0, 1e-3), 1.0);
+}
+
 }  // namespace
-}  // namespace sblimp::physics
+}  // namespace sblimp::core
