@@ -1,5 +1,5 @@
 // sblimp-fly-planar: the paper's planar blimp flying the 1 m circle in the
-// x-z plane (paper, Simulation section; model.md's reproduction set), with
+// x-z plane (paper, Simulation section; docs/model.md's reproduction set), with
 // the controller every step and explicit Euler. Prints the velocity and
 // pitch errors as the flight goes on and a summary at the end. It flies
 // with the same engine and metrics as sblimp-sweep (core::FlyCircle), so
@@ -29,7 +29,7 @@ struct FlightOptions {
 };
 
 int Fly(const FlightOptions& o) {
-  core::SweepPoint point;  // model.md's planar reproduction set
+  core::SweepPoint point;  // docs/model.md's planar reproduction set
   point.protocol = {o.radius_m, o.speed_mps, o.duration_s, o.dt_s};
   if (const auto errors = core::Validate(point); !errors.empty()) {
     std::fprintf(stderr, "error: %s\n", core::Describe(errors).c_str());

@@ -80,7 +80,7 @@ void SampleCircle(const CircleSpec& c, double t_s, TrajectorySample* s) {
   }
   const double sign = Sign(c.direction);
   // Written so that, for phase 0 and s = +1, theta is bit-for-bit v t / R and
-  // v equals v [-sin(v t/R), cos(v t/R)] exactly (model.md slip 3).
+  // v equals v [-sin(v t/R), cos(v t/R)] exactly (docs/model.md slip 3).
   const double theta = c.start_phase_rad + sign * (c.speed_mps * t_s / c.radius_m);
   const double cos_t = std::cos(theta);
   const double sin_t = std::sin(theta);

@@ -10,7 +10,7 @@
 /// VehicleStatus (who is ready: the latched `ready` flag; a status whose
 /// writer is gone, e.g. a dead agent after its lease, is not ready).
 ///
-/// One tick k, at sim time t_k (design.md, "Lockstep"):
+/// One tick k, at sim time t_k (README, "Lockstep"):
 ///   1. for every vehicle, first SensorTick{k, the MocapPose and Imu
 ///      samples delivered in (t_k-1, t_k] inline}, flushed at once: what a
 ///      lockstep agent reads, one delivery per tick instead of one per

@@ -1,5 +1,5 @@
 // Allocation: the paper's A_f and A_tau from geometry, the corrected
-// coupling identity (model.md slip 1), the X frame's conditioning, and the
+// coupling identity (docs/model.md slip 1), the X frame's conditioning, and the
 // priority order under demands the rotors cannot meet.
 #include "sblimp/core/allocation.h"
 
@@ -57,7 +57,7 @@ TEST(PlanarAllocation, TorqueIdentityHoldsWithThePhysicalC) {
         EXPECT_NEAR(a.A_tau(1), -k, kTol);
       }
   const auto reproduction = MakePlanarAllocation(PlanarRotorGeometry{});
-  EXPECT_NEAR(reproduction.coupling_c_m, 0.0425, 1e-12);  // model.md
+  EXPECT_NEAR(reproduction.coupling_c_m, 0.0425, 1e-12);  // docs/model.md
 }
 
 TEST(PlanarAllocation, UnsaturatedDemandIsMetExactly) {
@@ -143,16 +143,16 @@ double YawAuthorityAtHover(const XFrameAllocation& a, const VehicleParams& p) {
 TEST(XFrameAllocation, RadialTiltIsPoorlyConditionedForYaw) {
   const auto a = MakeXFrameAllocation(Tilt(TiltDirection::kRadial));
   EXPECT_TRUE(a.invertible);
-  EXPECT_NEAR(a.condition_number, 170, 15);  // model.md: ~170
+  EXPECT_NEAR(a.condition_number, 170, 15);  // docs/model.md: ~170
   const double yaw = YawAuthorityAtHover(a, VehicleParams{});
-  EXPECT_NEAR(yaw, 0.2e-3, 0.05e-3);  // model.md: about 0.2 mN m
+  EXPECT_NEAR(yaw, 0.2e-3, 0.05e-3);  // docs/model.md: about 0.2 mN m
 }
 
 TEST(XFrameAllocation, TangentialTiltGivesTenTimesTheYaw) {
   const auto a = MakeXFrameAllocation(Tilt(TiltDirection::kTangential));
-  EXPECT_NEAR(a.condition_number, 19, 3);  // model.md: ~19
+  EXPECT_NEAR(a.condition_number, 19, 3);  // docs/model.md: ~19
   const double yaw = YawAuthorityAtHover(a, VehicleParams{});
-  EXPECT_NEAR(yaw, 2e-3, 0.6e-3);  // model.md: about 2 mN m
+  EXPECT_NEAR(yaw, 2e-3, 0.6e-3);  // docs/model.md: about 2 mN m
 }
 
 TEST(XFrameAllocation, EqualThrustsGivePureLift) {
@@ -182,7 +182,7 @@ TEST(XFrameAllocation, RadialTorqueRowsAreThePlanarCoupling) {
                              Eigen::Vector3d::Zero(), 0, &u, &sat));
   const Eigen::Matrix<double, 6, 1> w = a.A_wrench * u;
   const double eta = g.eta_deg * kDegToRad;
-  const double c_cut = g.arm_m / std::tan(eta) - g.a_z_m;  // ~0.056 m, model.md
+  const double c_cut = g.arm_m / std::tan(eta) - g.a_z_m;  // ~0.056 m, docs/model.md
   EXPECT_NEAR(c_cut, 0.056, 0.001);
   EXPECT_NEAR(w(4), -c_cut * 0.01, 1e-12);
 }

@@ -48,7 +48,7 @@ Eigen::Vector2d SteadyVelocity(const PlanarParams& p, const Eigen::Vector2d& v_d
 }
 
 TEST(PlanarVelocityController, EulerStepMatchesTheExactDiscreteSolution) {
-  // model.md slip 4: v_n = v_inf + (v_0 - v_inf) (1 - (k + d) dt / m)^n.
+  // docs/model.md slip 4: v_n = v_inf + (v_0 - v_inf) (1 - (k + d) dt / m)^n.
   const PlanarParams p;
   const PlanarLoop loop(p);
   const Eigen::Vector2d v_d(0.05, 0.02), v0(-0.03, 0.01);
@@ -111,7 +111,7 @@ TEST(PlanarVelocityController, HigherOrderStepConvergesToTheContinuousSolution) 
   EXPECT_NEAR(std::log2(euler1 / euler2), 1.0, 0.1);
 }
 
-// The equilibrium pitch under a constant velocity command (model.md slip 5):
+// The equilibrium pitch under a constant velocity command (docs/model.md slip 5):
 // c (cos th F_x + sin th F_z) = f_b L_b sin th, so
 // tan th* = c F_x / (f_b L_b - c F_z), with F the steady demanded force.
 double EquilibriumPitch(const PlanarParams& p, const Eigen::Vector2d& v_d) {
@@ -125,7 +125,7 @@ double EquilibriumPitch(const PlanarParams& p, const Eigen::Vector2d& v_d) {
 }
 
 TEST(PlanarVelocityController, EquilibriumPitchAtTenCentimetresPerSecond) {
-  EXPECT_NEAR(EquilibriumPitch(PlanarParams{}, {0.1, 0}) / kDegToRad, 0.014, 0.0005);  // model.md
+  EXPECT_NEAR(EquilibriumPitch(PlanarParams{}, {0.1, 0}) / kDegToRad, 0.014, 0.0005);  // docs/model.md
   EXPECT_EQ(EquilibriumPitch(PlanarParams{}, {0, 0}), 0.0);
 }
 
@@ -143,7 +143,7 @@ TEST(PlanarVelocityController, PitchConvergesFromAnyTiltWithTheClampOn) {
       for (int n = 0; n < 80000; ++n) clamped |= loop.Step(&x, v_d).saturation.saturated();
       EXPECT_NEAR(x.theta_rad, theta_star, 1e-6);
       EXPECT_NEAR(x.theta_dot_radps, 0, 1e-6);
-      // model.md slip 5: beyond ~50 deg a rotor is asked for negative thrust.
+      // docs/model.md slip 5: beyond ~50 deg a rotor is asked for negative thrust.
       if (std::abs(theta0) > 55 * kDegToRad) {
         EXPECT_TRUE(clamped);
       }
@@ -286,7 +286,7 @@ TEST(VelocityController, HeightIsLostWhenFourRotorsCannotHoldTheWeight) {
   const VehicleParams defaults;
   const double m_high =
       (defaults.buoyancy.f_b_N + 4 * 0.15 * std::cos(kPi / 4)) / defaults.body.gravity_mps2;
-  EXPECT_NEAR(m_high, 0.099, 0.001);  // model.md: four rotors hold up to ~0.099 kg
+  EXPECT_NEAR(m_high, 0.099, 0.001);  // docs/model.md: four rotors hold up to ~0.099 kg
   for (double mass : {0.05, 0.098, m_high + 0.002}) {
     SCOPED_TRACE(mass);
     VehicleParams p;
@@ -408,7 +408,7 @@ TEST(LoopMargins, VehicleGainsKeepMarginWithLagAndDelay) {
   EXPECT_GE(z.phase_margin_deg, 45);
   EXPECT_GE(xy.phase_margin_deg, 45);
   EXPECT_GE(z.gain_margin_db, 6);
-  // The planar reproduction's vertical gain assumes no lag (model.md).
+  // The planar reproduction's vertical gain assumes no lag (docs/model.md).
   const auto repro =
       VelocityLoopMargins(PlanarGains{}.k_vz_Nspm, p.body.mass_kg, p.drag.linear_Nspm, tau, delay);
   EXPECT_LT(repro.phase_margin_deg, 30);
@@ -479,7 +479,7 @@ TEST(PaperClaims, CircleAtTenCentimetresPerSecondReproductionSet) {
 
 TEST(PaperClaims, VehicleCutPitchesJustAboveThePapersFigure) {
   // A cut through two opposite rotors of the 3-D X frame: a_x = arm, so
-  // c = 0.056 m; model.md: max pitch about 0.022 deg at L_b = 0.3 m.
+  // c = 0.056 m; docs/model.md: max pitch about 0.022 deg at L_b = 0.3 m.
   PlanarParams cut;
   cut.geometry.a_x_m = XFrameGeometry{}.arm_m;
   const auto [pitch_deg, error_mps] = CircleFlight(cut);

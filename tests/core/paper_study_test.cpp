@@ -1,4 +1,4 @@
-// The paper's simulation claims (model.md, 'Claims to reproduce') held
+// The paper's simulation claims (docs/model.md, 'Claims to reproduce') held
 // against its three studies, flown in full as sblimp-sweep flies them.
 // Labelled "paper", not "unit": they fly 35 million steps, too many for
 // the sanitizer build; the engine they rely on is unit-tested in
@@ -63,7 +63,7 @@ TEST(PaperLbStudy, PitchFallsWithLbAndStaysBelowTwoHundredthsOfADegreeFromPointT
 }
 
 TEST(PaperLbStudy, TheVehicleCutPitchesJustAboveThePapersFigureAtPointThree) {
-  // model.md: c = 0.056 m for the cut, max pitch ~0.022 deg at L_b = 0.3 m
+  // docs/model.md: c = 0.056 m for the cut, max pitch ~0.022 deg at L_b = 0.3 m
   // (the paper says below 0.02). Reported, not tuned away.
   const Study s = Fly("lb", VehicleCutSet());
   const auto at = std::find(s.values.begin(), s.values.end(), 0.3) - s.values.begin();

@@ -117,7 +117,7 @@ TEST(Params, OblateBalloonHasMoreAddedMassVertically) {
   EXPECT_GT(k.z(), 0.5);
   EXPECT_LT(k.x(), 0.5);
   EXPECT_NEAR(k.x(), k.y(), 1e-12);
-  EXPECT_NEAR(BalloonVolume_m3(b), 0.127, 0.001);  // model.md
+  EXPECT_NEAR(BalloonVolume_m3(b), 0.127, 0.001);  // docs/model.md
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ TEST(VehicleModel, BuoyancyRightsTheBlimpLikeAPendulum) {
 }
 
 TEST(VehicleModel, SinksSlowlyOnlyWithQuadraticDrag) {
-  // model.md: the linear term alone lets a blimp sink at ~3.9 m/s; with the
+  // docs/model.md: the linear term alone lets a blimp sink at ~3.9 m/s; with the
   // quadratic term it sinks at ~0.4-0.6 m/s, like a real balloon.
   const VehicleParams linear = NoQuadraticDrag();
   const double weight_net = linear.body.mass_kg * linear.body.gravity_mps2 - linear.buoyancy.f_b_N;

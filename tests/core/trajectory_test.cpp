@@ -280,7 +280,7 @@ TEST(TrajectoryCircle, SpeedIsTheSetSpeedAndDistanceToCentreIsTheRadiusInEveryPl
 }
 
 TEST(TrajectoryCircle, PlanarXzVelocityIsExactlyThePapersCorrectedFormula) {
-  // model.md slip 3: v_d(t) = v [-sin(v t / R), cos(v t / R)] in (x, z).
+  // docs/model.md slip 3: v_d(t) = v [-sin(v t / R), cos(v t / R)] in (x, z).
   for (double v : {0.01, 0.1, 0.31, 0.6, 2.0}) {
     for (double r : {1.0, 0.3, 2.5}) {
       const Trajectory traj = Make(PaperXzCircle(v, r));

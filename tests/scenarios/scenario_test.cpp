@@ -1,6 +1,6 @@
 // The paper's experiments as thresholds, flown end to end: sblimp-launch
 // starts the world, one agent process per blimp and the recorder, in
-// lockstep with model.md's sensor noise and motor lag; the recording is
+// lockstep with docs/model.md's sensor noise and motor lag; the recording is
 // scored by sblimp-report's library. Each case has its own DDS domain.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Message -> Packet. One function per message type; Encode() dispatches.
 // Each writes the bytes cflib's corresponding call writes (uplink) or the
-// firmware's reply (downlink); the file:line sources are in crtp.md.
+// firmware's reply (downlink); the file:line sources are in docs/crtp.md.
 
 #include <cmath>
 #include <initializer_list>
@@ -79,7 +79,7 @@ Result<Packet> Enc(const ZDistance& m, std::uint8_t proto) {
   }
   Packet p = Up(Port::kGenericCommander, 0);
   Writer w(p);
-  w.u8(proto >= kProtoFixedYawTypes ? 9 : 2);  // crtp.md: legacy type 2 sent unchanged
+  w.u8(proto >= kProtoFixedYawTypes ? 9 : 2);  // docs/crtp.md: legacy type 2 sent unchanged
   w.f32(m.roll_deg);
   w.f32(m.pitch_deg);
   w.f32(m.yawrate_dps);

@@ -1,4 +1,4 @@
-// NAT_FRAMEOFDATA, section by section as natnet.md sect. 4 lays it out.
+// NAT_FRAMEOFDATA, section by section as docs/natnet.md sect. 4 lays it out.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -12,7 +12,7 @@ namespace {
 
 using detail::ByteReader;
 
-// Element sizes on the wire (natnet.md sect. 4). The "min" sizes are the
+// Element sizes on the wire (docs/natnet.md sect. 4). The "min" sizes are the
 // smallest a variable-size element can be, used to bound counts.
 constexpr std::size_t kRigidBodyBytes = 38;      // id, xyz, qxyzw, mean error, params
 constexpr std::size_t kMarkerBytes = 12;         // x, y, z f32

@@ -1,4 +1,4 @@
-// NAT_SERVERINFO, read field by field at its packed offsets (natnet.md sect. 3).
+// NAT_SERVERINFO, read field by field at its packed offsets (docs/natnet.md sect. 3).
 #include <cstring>
 
 #include "detail/byte_reader.h"

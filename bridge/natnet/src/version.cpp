@@ -6,7 +6,7 @@
 namespace sblimp::natnet {
 
 FrameLayout LayoutFor(Version v) {
-  // natnet.md sect. 4: 3.0, 3.1 and 4.0 share one layout; 4.1+ adds byte
+  // docs/natnet.md sect. 4: 3.0, 3.1 and 4.0 share one layout; 4.1+ adds byte
   // counts, assets and the precision timestamp. PC41 and PC31 have no
   // minor-version branch inside 3.x, so 3.x maps to kV3 as a whole.
   if (v.major == 3) return FrameLayout::kV3;

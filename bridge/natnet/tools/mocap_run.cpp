@@ -168,7 +168,7 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
                    "\" is not MAJOR.MINOR[.BUILD[.REVISION]]");
     if (natnet::LayoutFor(v) == natnet::FrameLayout::kUnsupported)
       return Usage("--natnet-version " + o.natnet_version +
-                   " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see natnet.md)");
+                   " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see docs/natnet.md)");
     version = v;
   }
   if (!replay && !version && o.server_ip.empty())
@@ -352,7 +352,7 @@ int Run(const RunOptions& o, const std::atomic<bool>& stop) {
           version = server.natnet_version;
         else
           std::fprintf(stderr,
-                       "sblimp-mocap run: warning: server streams NatNet %s, which natnet.md "
+                       "sblimp-mocap run: warning: server streams NatNet %s, which docs/natnet.md "
                        "does not describe; its frames are %s\n",
                        natnet::FormatVersion(server.natnet_version).c_str(),
                        version ? "decoded with --natnet-version" : "not decoded");

@@ -71,7 +71,7 @@ int Decode(const DecodeOptions& o) {
     return Error("--natnet \"" + o.natnet_version + "\" is not MAJOR.MINOR[.BUILD[.REVISION]]");
   if (natnet::LayoutFor(version) == natnet::FrameLayout::kUnsupported)
     return Error("--natnet " + o.natnet_version +
-                 " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see natnet.md)");
+                 " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see docs/natnet.md)");
   std::optional<std::uint64_t> clock_hz;
   if (!o.clock_hz.empty()) {
     std::uint64_t hz = 0;

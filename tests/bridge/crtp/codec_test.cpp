@@ -1,4 +1,4 @@
-// The codec's bytes, against crtp.md's examples and against reference bytes
+// The codec's bytes, against docs/crtp.md's examples and against reference bytes
 // computed with Python's struct module following cflib's code (the script's
 // lines are quoted next to each case).
 
@@ -26,7 +26,7 @@ Packet MustEncode(const Message& m, std::uint8_t proto = kLatestProtocolVersion)
   return r.ok() ? *r : Packet{};
 }
 
-// --- crtp.md "Example encodings (cflib-exact)" ---------------------------------
+// --- docs/crtp.md "Example encodings (cflib-exact)" ---------------------------------
 
 TEST(CrtpMdExample, VelocityWorldProtocol9) {
   const Packet p = MustEncode(VelocityWorld{0.1f, -0.2f, 0.05f, 10.0f}, 9);
@@ -108,7 +108,7 @@ const Case kCases[] = {
     {"zdistance_v9", ZDistance{1.5f, -2.5f, 30.0f, 0.4f}, 9, 0x7C,
      "090000c03f000020c00000f041cdcccc3e"},
     {"zdistance_legacy", ZDistance{1.5f, -2.5f, 30.0f, 0.4f}, 8, 0x7C,
-     "020000c03f000020c00000f041cdcccc3e"},  // unchanged (crtp.md)
+     "020000c03f000020c00000f041cdcccc3e"},  // unchanged (docs/crtp.md)
     {"hover_v9", Hover{0.3f, -0.1f, 15.0f, 0.5f}, 9, 0x7C, "0a9a99993ecdccccbd000070410000003f"},
     {"hover_legacy", Hover{0.3f, -0.1f, 15.0f, 0.5f}, 8, 0x7C,
      "059a99993ecdccccbd000070c10000003f"},  // -yawrate

@@ -52,7 +52,7 @@ TEST(UdpTransport, SendsOnePacketPerDatagramHeaderFirst) {
   Peer cf;
   UdpTransport link(Loopback(cf.port));
   ASSERT_TRUE(link.ok()) << link.error();
-  // velocity_world(0.1, -0.2, 0.05, 10): crtp.md's example bytes.
+  // velocity_world(0.1, -0.2, 0.05, 10): docs/crtp.md's example bytes.
   const std::vector<std::uint8_t> payload = {0x08, 0xcd, 0xcc, 0xcc, 0x3d, 0xcd, 0xcc, 0x4c, 0xbe,
                                              0xcd, 0xcc, 0x4c, 0x3d, 0x00, 0x00, 0x20, 0x41};
   const auto packet = crtp::Packet::FromParts(0x7C, payload.data(), payload.size());

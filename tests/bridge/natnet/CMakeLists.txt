@@ -3,7 +3,7 @@
 # CLI (decode's JSON and exit codes, run's exit codes); run over DDS; and,
 # with clang, a libFuzzer target over every decoder entry point.
 #
-# frames/*.hex are datagrams written by hand from natnet.md, one byte per
+# frames/*.hex are datagrams written by hand from docs/natnet.md, one byte per
 # annotated field: the unit tests load them, the CLI tests feed them to
 # sblimp-mocap, the fuzzer starts from them.
 set(NATNET_FRAMES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/frames)

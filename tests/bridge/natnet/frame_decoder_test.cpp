@@ -1,7 +1,7 @@
 // DecodeHeader, DecodeFrame and ComputeLatency on datagrams laid out byte by
-// byte as natnet.md sect. 2 and 4 describe: hand-written hex frames (one per
+// byte as docs/natnet.md sect. 2 and 4 describe: hand-written hex frames (one per
 // supported version), frames from the test-side writer for every supported
-// version, every truncation, absurd counts and the pitfalls natnet.md lists.
+// version, every truncation, absurd counts and the pitfalls docs/natnet.md lists.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,7 +76,7 @@ WireFrame RichFrame() {
 }
 
 // ---------------------------------------------------------------------------
-// The header (natnet.md sect. 2).
+// The header (docs/natnet.md sect. 2).
 
 TEST(NatNetHeader, ReadsIdAndCount) {
   const std::vector<std::uint8_t> b = {0x07, 0x00, 0x02, 0x00, 0xAA, 0xBB};
@@ -98,7 +98,7 @@ TEST(NatNetHeader, ShorterThanFourBytesIsTruncated) {
 }
 
 TEST(NatNetHeader, DatagramShorterThanCountIsRefused) {
-  // natnet.md sect. 2: reject if len < 4 + count (PC41 never checks).
+  // docs/natnet.md sect. 2: reject if len < 4 + count (PC41 never checks).
   const std::vector<std::uint8_t> b = {0x07, 0x00, 0x05, 0x00, 1, 2, 3, 4};
   MessageHeader h;
   const DecodeStatus s = DecodeHeader(b.data(), b.size(), &h);
@@ -128,7 +128,7 @@ TEST(NatNetHeader, BytesAfterThePayloadAreIgnored) {
 
 // ---------------------------------------------------------------------------
 // The hand-written frames: one per supported version, bytes typed from
-// natnet.md sect. 4 (tests/bridge/natnet/frames/*.hex).
+// docs/natnet.md sect. 4 (tests/bridge/natnet/frames/*.hex).
 
 TEST(NatNetHandWrittenFrame, Version30OneBody) {
   const auto b = testing::LoadHexFrame("natnet30_one_body.hex");
@@ -215,7 +215,7 @@ TEST(NatNetHandWrittenFrame, Version41AssetAndPrecisionTimestamp) {
 }
 
 TEST(NatNetHandWrittenFrame, SharedV3LayoutDecodesUnderEveryV3Version) {
-  // natnet.md sect. 4: 3.0, 3.1 and 4.0 share one layout.
+  // docs/natnet.md sect. 4: 3.0, 3.1 and 4.0 share one layout.
   for (const char* name :
        {"natnet30_one_body.hex", "natnet31_two_bodies.hex", "natnet40_skeleton_forceplate.hex"}) {
     const auto b = testing::LoadHexFrame(name);
@@ -228,7 +228,7 @@ TEST(NatNetHandWrittenFrame, SharedV3LayoutDecodesUnderEveryV3Version) {
 
 TEST(NatNetHandWrittenFrame, WrongVersionIsRefusedNotMisread) {
   // The reference Python client decodes 4.1 frames as 4.0 and fails silently
-  // (natnet.md sect. 7); here either direction is an error.
+  // (docs/natnet.md sect. 7); here either direction is an error.
   const auto f = NewFrame();
   const auto v41 = testing::LoadHexFrame("natnet41_asset.hex");
   for (Version v : {V(3, 0), V(3, 1), V(4, 0)}) EXPECT_FALSE(Decode(v41, v, f.get()));
@@ -242,7 +242,7 @@ TEST(NatNetHandWrittenFrame, WrongVersionIsRefusedNotMisread) {
 
 TEST(NatNetHandWrittenFrame, WriterProducesTheSameBytes) {
   // Cross-checks the test-side writer against the hand-typed bytes, so the
-  // writer-built tests below test the layout natnet.md gives.
+  // writer-built tests below test the layout docs/natnet.md gives.
   WireFrame a;
   a.frame_number = 42;
   a.rigid_bodies = {{1, 1.0f, 2.0f, 0.5f, 0, 0, 0, 1, 0.001f, 1}};
@@ -282,7 +282,7 @@ INSTANTIATE_TEST_SUITE_P(Supported, NatNetEveryVersion,
                          VersionName);
 
 TEST_P(NatNetEveryVersion, EmptyFrameHasTheDocumentedSizeAndNoBodies) {
-  // natnet.md sect. 4: empty payload 78 B (V3), 122 B (V41). Nothing
+  // docs/natnet.md sect. 4: empty payload 78 B (V3), 122 B (V41). Nothing
   // connected decodes to zero bodies, not an error.
   const Written w = Write(WireFrame());
   EXPECT_EQ(w.bytes.size() - 4, v41() ? 122u : 78u);
@@ -493,7 +493,7 @@ TEST_P(NatNetEveryVersion, NonZeroEndOfDataTagIsRefused) {
 }
 
 TEST_P(NatNetEveryVersion, FrameParamsSitSixBytesBeforeThePayloadEnd) {
-  // natnet.md sect. 4 row 15: the end tag is in the byte count, so the
+  // docs/natnet.md sect. 4 row 15: the end tag is in the byte count, so the
   // params are at count - 6 (what PC41 peeks at before decoding).
   const Written w = Write(RichFrame());
   EXPECT_EQ(w.at.at("params"), 4 + (w.bytes.size() - 4) - 6);
@@ -596,7 +596,7 @@ TEST_P(NatNetEveryVersion, OtherLayoutIsRefused) {
 }
 
 // ---------------------------------------------------------------------------
-// 4.1+ byte counts (natnet.md sect. 4 "+size").
+// 4.1+ byte counts (docs/natnet.md sect. 4 "+size").
 
 class NatNetByteCounts : public ::testing::TestWithParam<Version> {};
 INSTANTIATE_TEST_SUITE_P(Supported, NatNetByteCounts, ::testing::Values(V(4, 1), V(4, 2), V(4, 3)),
@@ -680,7 +680,7 @@ TEST_P(NatNetByteCounts, ElementsRunningPastTheByteCountAreAMismatch) {
 }
 
 // ---------------------------------------------------------------------------
-// Versions outside natnet.md.
+// Versions outside docs/natnet.md.
 
 TEST(NatNetUnsupportedVersion, IsRefusedBeforeReadingTheFrame) {
   const Written w = testing::WriteFrame(RichFrame(), false);
@@ -693,7 +693,7 @@ TEST(NatNetUnsupportedVersion, IsRefusedBeforeReadingTheFrame) {
 }
 
 // ---------------------------------------------------------------------------
-// Latency (SampleClient's definitions; natnet.md sect. 4 row 12).
+// Latency (SampleClient's definitions; docs/natnet.md sect. 4 row 12).
 
 TEST(NatNetLatency, SoftwareAndSystemFromTicks) {
   Frame f;

@@ -1,6 +1,6 @@
 #pragma once
 // Test-side NatNet writer: builds NAT_FRAMEOFDATA and NAT_SERVERINFO
-// datagrams byte by byte as natnet.md sect. 3-4 lays them out, independently
+// datagrams byte by byte as docs/natnet.md sect. 3-4 lays them out, independently
 // of the decoder (it shares no code with it). It records the datagram offset
 // of every count and byte-count field under the decoder's field names, so a
 // test can corrupt one field and check that the decoder names it.

@@ -1,4 +1,4 @@
-// DecodeServerInfo on NAT_SERVERINFO laid out as natnet.md sect. 3 gives it:
+// DecodeServerInfo on NAT_SERVERINFO laid out as docs/natnet.md sect. 3 gives it:
 // [0..255] name, [256..259] app version, [260..263] NatNet version, then
 // (3.0+) u64 clock, u16 data port, u8 multicast, u8[4] group: 279 bytes.
 #include <gtest/gtest.h>
@@ -38,7 +38,7 @@ TEST(NatNetServerInfo, WriterMatchesTheHandWrittenReply) {
 }
 
 TEST(NatNetServerInfo, VersionIsReadAtPayloadOffset260NotAfterAStructPad) {
-  // natnet.md sect. 3 pitfall: overlaying the sample's sPacket on LP64 Linux
+  // docs/natnet.md sect. 3 pitfall: overlaying the sample's sPacket on LP64 Linux
   // moves the payload to offset 8 and reads the clock as the version.
   WireServerInfo w;
   w.natnet_version = {3, 0, 1, 2};

@@ -1,4 +1,4 @@
-// LayoutFor, ParseVersion and FormatVersion (natnet.md sect. 4: V3 = 3.0,
+// LayoutFor, ParseVersion and FormatVersion (docs/natnet.md sect. 4: V3 = 3.0,
 // 3.1, 4.0; V41 = 4.1+; nothing else is described).
 #include "sblimp/natnet/version.h"
 

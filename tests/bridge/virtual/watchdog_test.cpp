@@ -1,4 +1,4 @@
-// The commander watchdog and the stops, in passed-in time (crtp.md
+// The commander watchdog and the stops, in passed-in time (docs/crtp.md
 // "Firmware behaviour on silence"): 500 ms -> level and hold, 2 s ->
 // locked until a reboot, stop -> off, emergency stop -> latched off.
 

@@ -7,7 +7,7 @@
 /// Planar (paper eq. Acomponents): two rotors, u = [f1, f2] (N).
 ///   f_B = A_f u (body x, z),  tau = A_tau u (pitch, the paper's 2-D cross
 ///   product a x b = a_x b_z - a_z b_x, which gives tau_b = -f_b L_b sin(theta)).
-///   A_tau = [c 0] A_f with c = a_x / tan(eta) - a_z (model.md slip 1: the
+///   A_tau = [c 0] A_f with c = a_x / tan(eta) - a_z (docs/model.md slip 1: the
 ///   negative of the printed c).
 ///
 /// 3-D: the Crazyflie X frame, rotors i = 0..3 at 45/135/225/315 deg about

@@ -6,7 +6,7 @@
 ///
 ///   f_W = (m g - f_b) z + K_v (v_d - v)          (the demanded world force)
 ///   u   = allocate(R_BW f_W)                     (= m A_f^-1 R^T((g - f_b/m) z + w))
-/// with w = K_v (v_d - v) / m, K_v a force gain in N s/m (model.md slip 2),
+/// with w = K_v (v_d - v) / m, K_v a force gain in N s/m (docs/model.md slip 2),
 /// so the closed loop is m v' = K_v (v_d - v) - D v (eq. 2DposDynamics).
 ///
 /// Every controller has the same call shape, as every Crazyflie controller

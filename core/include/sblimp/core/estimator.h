@@ -100,7 +100,7 @@ struct PoseMeasurement {
   bool tracking_valid = true;
 };
 
-/// Filter parameters. Defaults: model.md's sensors (IMU 500 Hz, mocap
+/// Filter parameters. Defaults: docs/model.md's sensors (IMU 500 Hz, mocap
 /// 120 Hz / 0.5 mm / 0.1 deg). Noise sigmas are per sample, as the sensor
 /// models draw them.
 struct EstimatorParams {

@@ -49,7 +49,7 @@ const char* ToString(WatchdogStage stage);
 WatchdogStage StageForAge(std::int64_t age_ns, const WatchdogParams& params);
 
 /// The firmware as the world applies it to a vehicle whose commands are
-/// rotor thrusts (crtp.md, "Firmware behaviour on silence").
+/// rotor thrusts (docs/crtp.md, "Firmware behaviour on silence").
 ///
 /// Inputs: fresh rotor commands (N, 4 rotors) with their arrival time, and
 /// the current sim time (ns), both passed in.

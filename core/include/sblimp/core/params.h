@@ -1,17 +1,17 @@
 #pragma once
 /// @file
 /// Parameters of the SBlimp: one struct per concern, each field with its
-/// unit in its name, its default (../shared/reference/model.md), and a range
+/// unit in its name, its default (docs/model.md), and a range
 /// declared once in a parameter table that validation, config loaders and
 /// sweeps all read.
 ///
 /// Two vehicles live here:
 ///  - PlanarParams: the paper's planar model (x-z plane, two rotors). Its
-///    defaults are model.md's "planar reproduction set", which reproduces
+///    defaults are docs/model.md's "planar reproduction set", which reproduces
 ///    the paper's simulation study.
 ///  - VehicleParams: the 3-D vehicle (Crazyflie X frame with four tilted
 ///    rotors) that the Bullet world simulates and the agents fly. Its
-///    defaults are model.md's "3-D vehicle set".
+///    defaults are docs/model.md's "3-D vehicle set".
 ///
 /// Angles a user types are in degrees (`_deg`); the maths converts once
 /// when an allocation or controller is built.
@@ -62,7 +62,7 @@ struct PlanarRotorGeometry {
   double a_z_m = -0.01;   ///< vertical rotor offset (below the COM: < 0)
 };
 
-/// Velocity gain K_v as a force gain (model.md slip 2): w = K_v (v_d - v) / m.
+/// Velocity gain K_v as a force gain (docs/model.md slip 2): w = K_v (v_d - v) / m.
 struct PlanarGains {
   double k_vx_Nspm = 0.18;
   double k_vz_Nspm = 1.8;
@@ -97,7 +97,7 @@ struct VehicleBody {
 
 /// The oblate ellipsoid balloon: collision shape, frontal area, added mass.
 /// Its centre is the centre of lift (L_b above the COM). 0.127 m^3 by
-/// default; the lift is set separately (model.md slip 6).
+/// default; the lift is set separately (docs/model.md slip 6).
 struct BalloonShape {
   double semi_axis_x_m = 0.40;
   double semi_axis_y_m = 0.40;

@@ -4,7 +4,7 @@
 /// one run of the protocol and measure it, define the three studies (L_b,
 /// mass, speed), and name what the paper names about them.
 ///
-/// Protocol (model.md): the circle of radius R in the x-z plane at speed v
+/// Protocol (docs/model.md): the circle of radius R in the x-z plane at speed v
 /// for a duration, dt = 1 ms, the controller every step, explicit Euler, no
 /// motor lag, starting on the path at its reference velocity:
 ///   v_d(t) = v [-sin(v t / R), cos(v t / R)],  r(0) = (R, 0),  v(0) = v_d(0).
@@ -46,7 +46,7 @@ const std::vector<ParamSpec<SweepPoint>>& SweepParamTable();
 std::vector<ParamError> Validate(const SweepPoint& point);
 
 /// The built-in vehicle parameter sets.
-/// "reproduction": model.md's planar reproduction set (PlanarParams{}).
+/// "reproduction": docs/model.md's planar reproduction set (PlanarParams{}).
 /// "vehicle-cut": the planar cut of the 3-D vehicle through two opposite
 /// rotors of the X frame: a_x = arm = 0.046 m (c = 0.056 m), the X frame's
 /// a_z, tilt, pitch inertia and rotor limits, the paper's m, f_b, L_b = 0.3.

@@ -25,7 +25,7 @@
 ///   p = c + R (cos theta e1 + sin theta e2), v = s v (-sin theta e1 +
 ///   cos theta e2). In the xz plane with start phase 0 and s = +1 this is the
 ///   paper's planar path v_d(t) = v [-sin(v t/R), cos(v t/R)], starting at
-///   c + (R, 0) and moving in +z (model.md slip 3 corrects the printed
+///   c + (R, 0) and moving in +z (docs/model.md slip 3 corrects the printed
 ///   formula).
 /// - Helix: a horizontal circle whose speed ramps linearly from a start to an
 ///   end speed over a duration while the height climbs at a constant rate

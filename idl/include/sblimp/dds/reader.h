@@ -16,7 +16,8 @@
 ///
 /// ListenerReader<T> is the push variant: it takes on Cyclone's receive
 /// thread and calls back once per valid sample (about twice as fast as a
-/// waitset hand-off, see toolchain.md).
+/// waitset hand-off: a cross-process ping-pong of a 100-byte keyed sample
+/// measured 23 us round trip with a listener, 49-68 us with a waitset).
 
 #include <dds/dds.h>
 

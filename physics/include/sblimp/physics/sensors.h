@@ -100,7 +100,7 @@ class CaptureClock {
 
 // ------------------------------------------------------------- mocap ---
 
-/// Motion-capture model parameters. Defaults: model.md's typical optical
+/// Motion-capture model parameters. Defaults: docs/model.md's typical optical
 /// motion capture (120 Hz, 0.5 mm, 0.1 deg, 8 ms).
 struct MocapParams {
   double rate_hz = 120.0;                 ///< [Hz] capture rate, (0, 10000]
@@ -157,7 +157,7 @@ class MocapModel {
 
 // --------------------------------------------------------------- IMU ---
 
-/// IMU model parameters. Defaults: model.md's IMU (500 Hz, 0.003 rad/s,
+/// IMU model parameters. Defaults: docs/model.md's IMU (500 Hz, 0.003 rad/s,
 /// 0.03 m/s^2, 1e-4 rad/s/sqrt(s)); Radio() is the same sensor as logged
 /// over a Crazyflie radio at 100 Hz.
 struct ImuParams {

@@ -37,7 +37,7 @@
 ///   firmware writes it (5 bytes).
 /// - Neither function allocates or reads past packet.size().
 ///
-/// Reference: /work/shared/reference/crtp.md and the sources it cites.
+/// Reference: docs/crtp.md and the sources it cites.
 
 #include <cstdint>
 

@@ -20,7 +20,7 @@
 ///   sends); "downlink" ones travel Crazyflie -> host (what the firmware
 ///   sends). NullPacket and SafelinkEnable occur both ways.
 ///
-/// Reference: /work/shared/reference/crtp.md; cflib crazyflie/{commander,
+/// Reference: docs/crtp.md; cflib crazyflie/{commander,
 /// high_level_commander,localization,supervisor,log,param,platformservice}.py;
 /// firmware modules/src/{crtp_commander_generic,crtp_commander_high_level,
 /// crtp_localization_service,log,param_logic,crtp_supervisor}.c.
@@ -55,7 +55,7 @@ struct VelocityWorld {
   constexpr auto Tie() const { return std::tie(vx_m_s, vy_m_s, vz_m_s, yawrate_dps); }
 };
 
-/// Type 9 (protocol >= 9) or legacy 2 (sent unchanged, per crtp.md).
+/// Type 9 (protocol >= 9) or legacy 2 (sent unchanged, per docs/crtp.md).
 /// Roll/pitch angles, yaw rate and an absolute height.
 struct ZDistance {
   float roll_deg = 0;

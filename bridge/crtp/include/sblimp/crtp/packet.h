@@ -15,7 +15,7 @@
 /// - The null packet is `(header & 0xF3) == 0xF3` (port 15, channel 3).
 /// - Bytes on the wire are little-endian throughout.
 ///
-/// Reference: /work/shared/reference/crtp.md ("Framing"); cflib
+/// Reference: docs/crtp.md ("Framing"); cflib
 /// crtp/crtpstack.py.
 
 #include <array>
@@ -33,7 +33,7 @@ inline constexpr std::uint8_t kCflibLinkBits = 0x0C;
 /// Mask receivers apply before comparing headers (drops the link bits).
 inline constexpr std::uint8_t kHeaderMask = 0xF3;
 
-/// CRTP ports (crtp.md "Framing"). Ports 1, 10, 11, 12 and 14 are unassigned.
+/// CRTP ports (docs/crtp.md "Framing"). Ports 1, 10, 11, 12 and 14 are unassigned.
 enum class Port : std::uint8_t {
   kConsole = 0,
   kParam = 2,

@@ -4,7 +4,7 @@
 ///
 /// Contract
 /// - The constructor runs cflib's open sequence (crazyradio.py
-///   Crazyradio.__init__; crtp.md "Crazyradio USB"): data rate 2M, channel 2,
+///   Crazyradio.__init__; docs/crtp.md "Crazyradio USB"): data rate 2M, channel 2,
 ///   continuous carrier off, address E7E7E7E7E7, power 0 dBm, ARC 3,
 ///   ARD 0xA0 (32-byte ack payload), ack on. ok() is false (error() says why)
 ///   when a vendor request of that sequence fails.
@@ -42,7 +42,7 @@
 
 namespace sblimp::link {
 
-/// Vendor requests (bmRequestType 0x40, wIndex 0; crtp.md "Crazyradio USB").
+/// Vendor requests (bmRequestType 0x40, wIndex 0; docs/crtp.md "Crazyradio USB").
 enum class RadioRequest : std::uint8_t {
   kSetChannel = 0x01,
   kSetAddress = 0x02,
@@ -64,7 +64,7 @@ const char* ToString(RadioModel model);
 /// CrazyradioThread.cpp tells them apart the same way).
 RadioModel ModelFromBcdDevice(std::uint16_t bcd_device);
 
-/// Radio address used by broadcasts (crtp.md "Crazyradio USB").
+/// Radio address used by broadcasts (docs/crtp.md "Crazyradio USB").
 inline constexpr std::array<std::uint8_t, 5> kBroadcastAddress{0xFF, 0xE7, 0xE7, 0xE7, 0xE7};
 /// Highest channel per model.
 inline constexpr int kMaxChannelPA = 125;

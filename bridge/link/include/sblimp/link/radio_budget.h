@@ -4,7 +4,7 @@
 /// Pure arithmetic, checked before flying (config load) and while flying
 /// (link health from counter differences). No I/O, no clock.
 ///
-/// Model (crtp.md "Crazyradio USB"): a Crazyradio sends one packet at a time
+/// Model (docs/crtp.md "Crazyradio USB"): a Crazyradio sends one packet at a time
 /// and every downlink packet rides on the ack of an uplink one. Per vehicle:
 ///   unicast = setpoint_hz + extpose_hz (extpose only when sent per vehicle)
 ///   polls   = max(0, downlink_hz - unicast)   null packets that fetch the rest

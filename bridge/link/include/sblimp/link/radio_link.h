@@ -10,7 +10,7 @@
 /// transmissions, counters and round-trip times.
 /// Parameters: RadioLinkParams (tries, lost threshold, queue length).
 ///
-/// Contract (crtp.md "Crazyradio USB", "Safelink"; cflib radiodriver.py
+/// Contract (docs/crtp.md "Crazyradio USB", "Safelink"; cflib radiodriver.py
 /// _RadioDriverThread; crazyflie-link-cpp CrazyradioThread.cpp)
 /// - Every transmission goes through Crazyradio::Exchange(), which first sets
 ///   this link's channel, rate and address (only those that differ from what

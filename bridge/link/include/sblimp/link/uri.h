@@ -4,7 +4,7 @@
 ///   radio://DONGLE/CHANNEL/RATE/ADDRESS   e.g. radio://0/80/2M/E7E7E7E701
 ///     DONGLE index 0..15, CHANNEL 0..125, RATE 250K | 1M | 2M, ADDRESS 10
 ///     hex digits (5 bytes, kept in URI order: the order the Crazyradio's
-///     SET_RADIO_ADDRESS request sends them, crtp.md). ADDRESS is optional
+///     SET_RADIO_ADDRESS request sends them, docs/crtp.md). ADDRESS is optional
 ///     (default E7E7E7E7E7).
 ///   udp://HOST:PORT                       e.g. udp://127.0.0.1:19850
 ///     a simulated Crazyflie (CrazySim): raw CRTP packets in datagrams.

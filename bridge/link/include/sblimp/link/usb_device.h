@@ -11,7 +11,7 @@
 /// - A failed transfer is a UsbStatus with kTimeout or kError and a reason;
 ///   nothing throws.
 /// - bcd_device(): the device descriptor's bcdDevice (the Crazyradio's
-///   firmware version, crtp.md "Crazyradio USB"); serial(): its serial number
+///   firmware version, docs/crtp.md "Crazyradio USB"); serial(): its serial number
 ///   string ("" when it has none).
 ///
 /// LibusbDevice is the real thing on libusb-1.0: it owns its libusb context
@@ -34,7 +34,7 @@ struct libusb_device_handle;
 
 namespace sblimp::link {
 
-/// Crazyradio USB identity (crtp.md "Crazyradio USB").
+/// Crazyradio USB identity (docs/crtp.md "Crazyradio USB").
 inline constexpr std::uint16_t kCrazyradioVid = 0x1915;
 inline constexpr std::uint16_t kCrazyradioPid = 0x7777;
 /// Bulk endpoints, each with 64-byte packets.

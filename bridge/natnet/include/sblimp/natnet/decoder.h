@@ -2,11 +2,11 @@
 /// @file
 /// NatNet datagram decoder: NAT_FRAMEOFDATA (rigid bodies and timing) and
 /// NAT_SERVERINFO (the server's NatNet version and clock), NatNet 3.0 to 4.1+
-/// as laid out in /work/shared/reference/natnet.md.
+/// as laid out in docs/natnet.md.
 ///
 /// Inputs: one UDP datagram (bytes and length, the 4-byte header included),
 /// and for frames the NatNet version the server announced in NAT_SERVERINFO
-/// (multicast clients cannot change it; natnet.md sect. 3).
+/// (multicast clients cannot change it; docs/natnet.md sect. 3).
 /// Outputs: a Frame or ServerInfo in caller-provided storage, and a
 /// DecodeStatus. No state, no allocation, no clock, no sockets.
 ///
@@ -21,7 +21,7 @@
 ///   - The frame must end exactly at the payload's end with the end-of-data
 ///     tag 0 (the reference PacketClient prints a warning when the processed
 ///     byte count differs; we refuse). Bytes after the payload, inside the
-///     datagram, are ignored (natnet.md sect. 2 only rejects len < 4 + count).
+///     datagram, are ignored (docs/natnet.md sect. 2 only rejects len < 4 + count).
 ///   - Non-finite or negative frame timestamps are refused. A rigid body
 ///     with a NaN or non-unit quaternion does not fail the frame: it is
 ///     marked (RigidBody::issue) so the other bodies still fly.
@@ -39,7 +39,7 @@
 
 namespace sblimp::natnet {
 
-/// NatNet ports and multicast group (natnet.md sect. 1).
+/// NatNet ports and multicast group (docs/natnet.md sect. 1).
 inline constexpr std::uint16_t kCommandPort = 1510;
 inline constexpr std::uint16_t kDataPort = 1511;
 inline constexpr const char* kMulticastGroup = "239.255.42.99";
@@ -50,7 +50,7 @@ inline constexpr std::size_t kHeaderBytes = 4;
 /// Longest datagram any NatNet message can be.
 inline constexpr std::size_t kMaxDatagramBytes = kHeaderBytes + kMaxPayloadBytes;
 
-/// Message ids (natnet.md sect. 2).
+/// Message ids (docs/natnet.md sect. 2).
 enum class MessageId : std::uint16_t {
   kConnect = 0,
   kServerInfo = 1,
@@ -109,12 +109,12 @@ inline constexpr std::size_t kServerInfoBytes = 279;
 /// multicast flag other than 0 or 1. Longer payloads are accepted (later
 /// servers may append fields; the known ones keep their offsets). It does
 /// not overlay a struct (the sample's `sPacket` moves the payload to offset
-/// 8 on LP64 Linux, natnet.md sect. 3).
+/// 8 on LP64 Linux, docs/natnet.md sect. 3).
 DecodeStatus DecodeServerInfo(const std::uint8_t* data, std::size_t len, ServerInfo* out);
 
 /// Latencies from a frame's host-clock ticks, as the NatNet SDK's
 /// SampleClient defines them (NatNet 3.0 removed the f32 software-latency
-/// field, natnet.md sect. 4).
+/// field, docs/natnet.md sect. 4).
 struct Latency {
   /// Motive's processing: transmit - camera data received [s].
   double software_s = 0.0;

@@ -5,7 +5,7 @@
 ///
 /// Everything is in the mocap frame M, exactly as Motive streams it: metres,
 /// right-handed, up axis as set in Motive's streaming pane (Y by default; no
-/// packet field says which, natnet.md sect. 6). frame_convert.h maps M to
+/// packet field says which, docs/natnet.md sect. 6). frame_convert.h maps M to
 /// sblimp's world frame W. Only rigid bodies are kept; the other sections
 /// are counted (so the debugging tool can say "Motive streams 900 labeled
 /// markers") and skipped.
@@ -65,7 +65,7 @@ struct SectionCounts {
   std::int32_t devices = 0;
 };
 
-/// Frame params bits (natnet.md sect. 4 row 14, NatNetTypes.h 4.3 numbering).
+/// Frame params bits (docs/natnet.md sect. 4 row 14, NatNetTypes.h 4.3 numbering).
 inline constexpr std::uint16_t kFrameRecording = 1u << 0;
 inline constexpr std::uint16_t kFrameModelListChanged = 1u << 1;
 inline constexpr std::uint16_t kFrameEditMode = 1u << 2;

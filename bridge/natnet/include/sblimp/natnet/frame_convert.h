@@ -3,7 +3,7 @@
 /// From Motive's mocap frame M to sblimp's world frame W (x forward, z up).
 ///
 /// Motive streams right-handed coordinates with the up axis chosen in its
-/// streaming pane ("Up Axis", default Y; natnet.md sect. 6). No packet says
+/// streaming pane ("Up Axis", default Y; docs/natnet.md sect. 6). No packet says
 /// which, so it is a setting here (UpAxis) and must match Motive.
 ///
 ///   - kZ: M is already z-up: W = M.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// UdpReceiver: the sockets of a NatNet client (natnet.md sect. 1 and 3).
+/// UdpReceiver: the sockets of a NatNet client (docs/natnet.md sect. 1 and 3).
 /// IPv4 only, POSIX sockets, no threads; decoding is decoder.h's job.
 ///
 ///   - Data socket: bound to the data port (1511). In multicast mode
@@ -77,7 +77,7 @@ class UdpReceiver {
   int Receive(int timeout_ms, std::uint8_t* buffer, std::size_t capacity, DatagramInfo* info);
 
   /// NAT_CONNECT, the legacy "Ping" form every Motive answers with
-  /// NAT_SERVERINFO (natnet.md sect. 3). False without server_ip or when
+  /// NAT_SERVERINFO (docs/natnet.md sect. 3). False without server_ip or when
   /// sendto fails.
   bool SendConnect();
   /// NAT_KEEPALIVE (header only, 4 bytes), for unicast sessions.

@@ -4,13 +4,13 @@
 ///
 /// Input: a version as announced by NAT_SERVERINFO (u8 x4: major, minor,
 /// build, revision) or typed by a person ("4.1", "3.0.0.0").
-/// Output: the FrameLayout the decoder uses. natnet.md sect. 4 defines two:
+/// Output: the FrameLayout the decoder uses. docs/natnet.md sect. 4 defines two:
 ///   - kV3:  NatNet 3.0, 3.1 and 4.0 (one layout, no minor-version branch);
 ///   - kV41: NatNet 4.1 and later 4.x (every section count is followed by an
 ///           i32 byte count; assets section; precision timestamp).
 /// Anything else (2.x and older, 0.0 = "most current" in requests, 5.x and
 /// later) is kUnsupported: decoding a frame with the wrong layout is exactly
-/// how the reference Python client fails silently on 4.1 (natnet.md sect. 7),
+/// how the reference Python client fails silently on 4.1 (docs/natnet.md sect. 7),
 /// so an unknown version is refused instead of guessed.
 /// No state, no allocation except FormatVersion's string.
 
@@ -35,7 +35,7 @@ constexpr bool operator!=(const Version& a, const Version& b) { return !(a == b)
 
 /// The byte layout of NAT_FRAMEOFDATA.
 enum class FrameLayout : std::uint8_t {
-  kUnsupported,  ///< not described by natnet.md: refuse to decode
+  kUnsupported,  ///< not described by docs/natnet.md: refuse to decode
   kV3,           ///< NatNet 3.0, 3.1 (3.x) and 4.0
   kV41,          ///< NatNet 4.1 and later 4.x
 };

@@ -10,7 +10,7 @@
 ///           supervisor state);
 ///   writes  Imu (the firmware's acc/gyro log block, ~100 Hz),
 ///           OnboardEstimate, Battery, LinkStatus: topics the agent never
-///           writes, so nothing overwrites what it owns (design.md).
+///           writes, so nothing overwrites what it owns (README, "Real vehicles").
 /// Swarm-wide ("swarm"): reads EmergencyStop.
 ///
 /// What goes up the radio, per vehicle:

@@ -71,7 +71,7 @@
 /// - OnImu(gyro_B_radps, accel_B_mps2, t_ns): the vehicle's IMU (body rates
 ///   rad/s and specific force m/s^2, body frame, +g on z when level at rest).
 /// - Step(now_ns): one firmware control step. The commander watchdog
-///   (crtp.md "Firmware behaviour on silence"): a setpoint younger than
+///   (docs/crtp.md "Firmware behaviour on silence"): a setpoint younger than
 ///   hold_after_s flies (kFlying); older, the blimp levels out and holds
 ///   zero velocity at the held yaw (kLevel; hover thrust from a level state
 ///   at rest while there is no estimate); motors_off_after_s old, the
@@ -88,7 +88,7 @@
 ///   core::FlightComputer does. The command goes back to the estimator's
 ///   lift observer. Step allocates nothing.
 ///
-/// Reference: /work/shared/reference/crtp.md; crazyflie-firmware
+/// Reference: docs/crtp.md; crazyflie-firmware
 /// modules/src/{log.c, param_logic.c, crtp_commander_generic.c,
 /// supervisor.c, crtp_localization_service.c, platformservice.c};
 /// crazyflie2-nrf-firmware src/esb.c (safelink).
@@ -155,7 +155,7 @@ struct BatteryModel {
 
 struct VirtualCrazyflieParams {
   /// What the firmware believes about its vehicle (controller, estimator).
-  /// Default: model.md's 3-D vehicle set. Validated by core::Validate.
+  /// Default: docs/model.md's 3-D vehicle set. Validated by core::Validate.
   core::VehicleParams believed;
   /// The on-board pose estimator. Validated by EstimatorParams::Validate.
   core::EstimatorParams estimator;
