@@ -13,8 +13,12 @@ BUILD    := build/$(PRESET)
 
 .PHONY: demo test test-asan bench deps configure build clean
 
+# What sblimp-launch starts, and only that: the demo builds no test.
+DEMO_TARGETS := sblimp-launch sblimp-sim sblimp-agent sblimp-record sblimp-report sblimp-bridge sblimp-mocap
+
 # The swarm: six blimps in the room, lockstep, headless, with its summary.
-demo: build
+demo: configure
+	cmake --build --preset $(PRESET) --target $(DEMO_TARGETS)
 	$(BUILD)/tools/launch/sblimp-launch deploy/swarms/demo.yaml --headless --duration 90 --out runs/demo
 
 test: build
