@@ -175,6 +175,9 @@ void FlightComputer::CompleteEstimate(std::int64_t now_ns, FlightComputerOutput*
   if (out->has_estimate) estimator_.EstimateUncertainty(now_ns, &out->estimate);
 }
 
+// About 110 lines on purpose: the six numbered steps of the file contract
+// in order, as crazyflie-firmware's stabilizer.c reads, so one tick can be
+// followed top to bottom; each step is a few lines calling its unit.
 Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* out) {
   if (now_ns < 0 || (ticked_ && now_ns < last_tick_ns_)) {
     ++counters_.ticks_rejected;

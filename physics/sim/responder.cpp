@@ -102,6 +102,59 @@ std::vector<std::uint16_t> ParseIds(const std::string& text) {
   return ids;
 }
 
+// How the responder answers: hover thrust plus a proportional pull toward
+// height_m on the last tracked z, clamped to the default vehicle's rotors.
+struct Answer {
+  bool lockstep = true;  // wait for every sample a tick lists
+  double height_m = 1.0;
+  double gain_N_per_m = 0.05;
+  core::VehicleParams params;  // the default vehicle
+  double hover_N = core::LevelHoverThrust_N(params);
+};
+
+// Takes v's poses and ticks, answers every tick whose listed samples are all
+// here, in order. Returns whether a tick came.
+bool Serve(Vehicle& v, const Answer& a, dds::SampleBuffer<sblimp_MocapPose>* mocap_buffer,
+           dds::SampleBuffer<sblimp_Tick>* tick_buffer) {
+  if (v.mocap.take(*mocap_buffer) > 0)
+    for (const sblimp_MocapPose& m : *mocap_buffer) {
+      v.mocap_held.insert(m.header.seq);
+      if (m.tracking_valid) {
+        v.last_z_m = m.p_WB.z;
+        v.have_z = true;
+      }
+    }
+  bool ticked = false;
+  if (v.ticks.take(*tick_buffer) > 0)
+    for (const sblimp_Tick& tick : *tick_buffer) {
+      Vehicle::Pending p{tick.tick_index, {}};
+      for (std::uint32_t i = 0; i < tick.samples._length; ++i)
+        if (tick.samples._buffer[i].kind == sblimp_SAMPLE_KIND_MOCAP_POSE)
+          p.mocap_seqs.push_back(tick.samples._buffer[i].seq);
+      v.pending.push_back(std::move(p));
+      ticked = true;
+    }
+  while (!v.pending.empty()) {
+    const Vehicle::Pending& p = v.pending.front();
+    const bool complete = std::all_of(p.mocap_seqs.begin(), p.mocap_seqs.end(),
+                                      [&](std::uint64_t s) { return v.mocap_held.count(s); });
+    if (!complete && a.lockstep) break;
+    for (std::uint64_t s : p.mocap_seqs) v.mocap_held.erase(s);
+    const double error_m = v.have_z ? a.height_m - v.last_z_m : 0.0;
+    const double u = std::clamp(a.hover_N + a.gain_N_per_m * error_m, a.params.rotors.u_min_N,
+                                a.params.rotors.u_max_N);
+    sblimp_RotorCommand c{};
+    c.vehicle_id = v.id;
+    c.tick = p.index;
+    for (double& thrust : c.thrust_N) thrust = u;
+    c.armed = true;
+    v.command.write(c);
+    ++v.answered;
+    v.pending.pop_front();
+  }
+  return ticked;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,8 +201,10 @@ int main(int argc, char** argv) {
     waitset.attach(vehicles.back()->ticks, static_cast<dds_attach_t>(vehicles.size() - 1));
     waitset.attach(vehicles.back()->mocap, static_cast<dds_attach_t>(vehicles.size() - 1));
   }
-  const core::VehicleParams params;  // the default vehicle
-  const double hover_N = core::LevelHoverThrust_N(params);
+  Answer answer;
+  answer.lockstep = mode == dds::RunMode::kLockstep;
+  answer.height_m = height_m;
+  answer.gain_N_per_m = gain_N_per_m;
   const auto announce_the_ready = [&] {
     for (auto& v : vehicles) {
       if (v->announced) continue;
@@ -180,42 +235,7 @@ int main(int argc, char** argv) {
     }
     for (dds_return_t t = 0; t < std::min<dds_return_t>(n, static_cast<dds_return_t>(triggered.size())); ++t) {
       Vehicle& v = *vehicles[static_cast<std::size_t>(triggered[static_cast<std::size_t>(t)])];
-      if (v.mocap.take(mocap_buffer) > 0)
-        for (const sblimp_MocapPose& m : mocap_buffer) {
-          v.mocap_held.insert(m.header.seq);
-          if (m.tracking_valid) {
-            v.last_z_m = m.p_WB.z;
-            v.have_z = true;
-          }
-        }
-      if (v.ticks.take(tick_buffer) > 0)
-        for (const sblimp_Tick& tick : tick_buffer) {
-          Vehicle::Pending p{tick.tick_index, {}};
-          for (std::uint32_t i = 0; i < tick.samples._length; ++i)
-            if (tick.samples._buffer[i].kind == sblimp_SAMPLE_KIND_MOCAP_POSE)
-              p.mocap_seqs.push_back(tick.samples._buffer[i].seq);
-          v.pending.push_back(std::move(p));
-          last_tick = std::chrono::steady_clock::now();
-        }
-      // Answer every tick whose listed samples are all here, in order.
-      while (!v.pending.empty()) {
-        const Vehicle::Pending& p = v.pending.front();
-        const bool complete = std::all_of(p.mocap_seqs.begin(), p.mocap_seqs.end(),
-                                          [&](std::uint64_t s) { return v.mocap_held.count(s); });
-        if (!complete && mode == dds::RunMode::kLockstep) break;
-        for (std::uint64_t s : p.mocap_seqs) v.mocap_held.erase(s);
-        const double error_m = v.have_z ? height_m - v.last_z_m : 0.0;
-        const double u = std::clamp(hover_N + gain_N_per_m * error_m, params.rotors.u_min_N,
-                                    params.rotors.u_max_N);
-        sblimp_RotorCommand c{};
-        c.vehicle_id = v.id;
-        c.tick = p.index;
-        for (double& thrust : c.thrust_N) thrust = u;
-        c.armed = true;
-        v.command.write(c);
-        ++v.answered;
-        v.pending.pop_front();
-      }
+      if (Serve(v, answer, &mocap_buffer, &tick_buffer)) last_tick = std::chrono::steady_clock::now();
     }
   }
   std::uint64_t total = 0;
