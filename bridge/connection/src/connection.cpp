@@ -2,21 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
-#include <type_traits>
 #include <variant>
 
 #include "sblimp/crtp/codec.h"
-#include "sblimp/crtp/quantize.h"
+
+#include "link_quality.h"
+#include "log_blocks.h"
+#include "param_writer.h"
+#include "toc_fetcher.h"
 
 namespace sblimp::connection {
 
 namespace {
 
 constexpr std::int64_t kNsPerMs = 1000000;
-/// Echo probe period on a link without acks (UDP), ms: two per 1 s quality window.
-constexpr std::int64_t kEchoProbePeriod_ms = 500;
 constexpr std::uint8_t kEexist = 17;
 constexpr std::uint8_t kMinProtocol = 4;  // log and param V2 commands
 
@@ -24,68 +24,6 @@ constexpr std::uint8_t kMinProtocol = 4;  // log and param V2 commands
 constexpr std::uint8_t kCmdStartLogging = 3;
 constexpr std::uint8_t kCmdResetLogging = 5;
 constexpr std::uint8_t kCmdCreateBlockV2 = 6;
-
-// The log blocks, by variable name; ids come from the TOC.
-enum BlockIndex : std::size_t { kImu = 0, kPosition, kQuaternion, kBattery, kBlockCount };
-struct BlockSpec {
-  const char* name;
-  std::uint8_t block_id;  // 1-based like cflib's LogConfig ids
-  std::vector<const char*> vars;
-};
-const std::array<BlockSpec, kBlockCount>& BlockSpecs() {
-  static const std::array<BlockSpec, kBlockCount> specs{{
-      {"imu", 1, {"acc.x", "acc.y", "acc.z", "gyro.x", "gyro.y", "gyro.z"}},
-      {"position",
-       2,
-       {"stateEstimate.x", "stateEstimate.y", "stateEstimate.z", "stateEstimate.vx",
-        "stateEstimate.vy", "stateEstimate.vz"}},
-      {"quaternion",
-       3,
-       {"stateEstimate.qx", "stateEstimate.qy", "stateEstimate.qz", "stateEstimate.qw"}},
-      {"battery", 4, {"pm.vbat"}},
-  }};
-  return specs;
-}
-
-float HalfToFloat(std::uint16_t h) {
-  const int sign = (h >> 15) & 1;
-  const int exp = (h >> 10) & 0x1F;
-  const int mant = h & 0x3FF;
-  float v;
-  if (exp == 0) {
-    v = std::ldexp(static_cast<float>(mant), -24);
-  } else if (exp == 31) {
-    v = mant == 0 ? INFINITY : NAN;
-  } else {
-    v = std::ldexp(static_cast<float>(mant | 0x400), exp - 25);
-  }
-  return sign != 0 ? -v : v;
-}
-
-// Reads one little-endian log value of type nibble t at bytes[0..].
-float ReadLogValue(std::uint8_t t, const std::uint8_t* b) {
-  auto u16 = [b] { return static_cast<std::uint16_t>(b[0] | (b[1] << 8)); };
-  auto u32 = [b] {
-    return static_cast<std::uint32_t>(b[0]) | (static_cast<std::uint32_t>(b[1]) << 8) |
-           (static_cast<std::uint32_t>(b[2]) << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
-  };
-  switch (static_cast<crtp::LogType>(t)) {
-    case crtp::LogType::kUint8: return static_cast<float>(b[0]);
-    case crtp::LogType::kUint16: return static_cast<float>(u16());
-    case crtp::LogType::kUint32: return static_cast<float>(u32());
-    case crtp::LogType::kInt8: return static_cast<float>(static_cast<std::int8_t>(b[0]));
-    case crtp::LogType::kInt16: return static_cast<float>(static_cast<std::int16_t>(u16()));
-    case crtp::LogType::kInt32: return static_cast<float>(static_cast<std::int32_t>(u32()));
-    case crtp::LogType::kFloat: {
-      const std::uint32_t bits = u32();
-      float f;
-      std::memcpy(&f, &bits, sizeof f);
-      return f;
-    }
-    case crtp::LogType::kFp16: return HalfToFloat(u16());
-  }
-  return 0;
-}
 
 std::string Ms(std::int64_t ns) { return std::to_string(ns / kNsPerMs) + " ms"; }
 
@@ -150,8 +88,11 @@ std::string ConnectionOptions::Validate() const {
   }
   return "";
 }
-
 // ---------------------------------------------------------------------------
+// Connection::Impl keeps the lifecycle: open, probe, the connect sequence
+// (which drives the rooms: TocFetcher, ParamWriter, LogBlocks), loss and
+// reopen, setpoints and stops, keepalive and ping. The rooms own their state;
+// status() puts their parts together.
 
 struct Connection::Impl {
   enum class Step : std::uint8_t {
@@ -176,44 +117,28 @@ struct Connection::Impl {
     const char* what = "";
   };
 
-  struct Block {
-    bool wanted = false;
-    bool active = false;
-    std::vector<crtp::LogBlockEntry> entries;
-    std::vector<std::uint8_t> types;  // low nibbles, for decoding
-    std::size_t bytes = 0;
-  };
-
-  struct ParamWrite {
-    std::string name;
-    std::uint16_t id = 0;
-    crtp::ParamValue value;
-  };
-
   ConnectionOptions opt;
   LinkFactory factory;
   TocCache cache;
   std::unique_ptr<link::CrtpLink> link;
   std::unique_ptr<link::CrtpLink> initial_link;  // adopted by the first Poll, which knows the time
 
-  ImuCallback on_imu;
-  EstimateCallback on_estimate;
-  BatteryCallback on_battery;
+  detail::TocFetcher log_tocs{TocKind::kLog, cache};
+  detail::TocFetcher param_tocs{TocKind::kParam, cache};
+  detail::ParamWriter params;
+  detail::LogBlocks blocks{opt};
+  detail::LinkQualityMeter quality;
+
   ConsoleCallback on_console;
   StateCallback on_state;
   Clock clock;
 
+  // The lifecycle's part of the status; Snapshot() adds the rooms' parts.
   Status st;
-  Toc log_toc, param_toc;
 
   // Connect sequence.
   Step step = Step::kProbe;
   Pending pending;
-  std::uint16_t toc_index = 0;  // item being requested
-  std::vector<ParamWrite> writes;
-  std::size_t write_index = 0;
-  std::size_t block_cursor = 0;  // block being created/started
-  std::array<Block, kBlockCount> blocks;
 
   // Timing.
   std::int64_t now_ns = 0;
@@ -223,10 +148,7 @@ struct Connection::Impl {
   std::int64_t reconnect_at_ns = 0;
   std::int64_t backoff_ns = 0;
   std::int64_t last_uplink_ns = 0;
-  std::int64_t last_echo_probe_ns = 0;
-  bool link_has_acks = true;  // the current link's medium acks (radio), per its counters
   std::int64_t last_downlink_ns = 0;
-  std::int64_t last_log_ns = 0;  // the last log record, or kConnected's start
   // The last e-stop's packets, repeated by Poll on a link without acks:
   // a starved SITL firmware's 5-deep receive queue has dropped one.
   std::vector<crtp::Packet> estop_packets;
@@ -242,40 +164,28 @@ struct Connection::Impl {
   std::int64_t setpoint_until_ns = 0;
   std::int64_t setpoint_last_ns = 0;
 
-  // Telemetry.
-  bool ts_have = false;
-  std::uint32_t ts_last_raw = 0;
-  std::int64_t ts_last = 0;
-  bool have_position = false;
-  EstimateSample latest;
-
-  // Link quality snapshots.
-  bool snap_have = false;
-  std::int64_t snap_ns = 0;
-  link::LinkCounters snap;
-
   Impl(ConnectionOptions o, LinkFactory f)
       : opt(std::move(o)),
         factory(std::move(f)),
         cache(opt.toc_cache ? (opt.toc_cache_dir.empty() ? DefaultTocCacheDir() : opt.toc_cache_dir)
                             : std::string()) {
     backoff_ns = static_cast<std::int64_t>(opt.reconnect_backoff_ms) * kNsPerMs;
-    const int periods[kBlockCount] = {opt.imu_period_ms, opt.estimate_period_ms,
-                                      opt.estimate_period_ms, opt.battery_period_ms};
-    const bool wanted[kBlockCount] = {opt.log_imu, opt.log_estimate, opt.log_estimate,
-                                      opt.log_battery};
-    for (std::size_t i = 0; i < kBlockCount; ++i) {
-      BlockStatus b;
-      b.name = BlockSpecs()[i].name;
-      b.block_id = BlockSpecs()[i].block_id;
-      b.period_ms = periods[i] / 10 * 10;
-      b.reason = wanted[i] ? "not created yet" : "disabled by options";
-      blocks[i].wanted = wanted[i];
-      st.blocks.push_back(b);
-    }
+    st.blocks = blocks.status();
+  }
+
+  Status Snapshot() const {
+    Status s = st;
+    s.log_toc = log_tocs.status();
+    s.param_toc = param_tocs.status();
+    s.blocks = blocks.status();
+    s.blocks_active = blocks.active_count();
+    s.counters.log_packets = blocks.records_decoded();
+    s.link = quality.quality();
+    return s;
   }
 
   std::int64_t Stamp() const { return clock ? clock() : now_ns; }
+  static std::int64_t MsToNs(int ms) { return static_cast<std::int64_t>(ms) * kNsPerMs; }
 
   void SetState(State s, std::string reason) {
     const bool changed = s != st.state;
@@ -329,16 +239,14 @@ struct Connection::Impl {
   // The reply to the pending request arrived.
   void Answered() {
     if (pending.active && pending.resends == 0) {
-      st.link.rtt_s = static_cast<double>(Stamp() - pending.rtt_start) * 1e-9;
+      quality.set_rtt_s(static_cast<double>(Stamp() - pending.rtt_start) * 1e-9);
     }
     pending.active = false;
   }
 
   void CheckRequestTimeout() {
     if (!pending.active) return;
-    if (now_ns - pending.sent_ns < static_cast<std::int64_t>(opt.request_timeout_ms) * kNsPerMs) {
-      return;
-    }
+    if (now_ns - pending.sent_ns < MsToNs(opt.request_timeout_ms)) return;
     if (pending.resends >= opt.request_retries) {
       Lose(std::string("no reply to ") + pending.what + " after " +
            std::to_string(pending.resends + 1) + " tries");
@@ -346,8 +254,8 @@ struct Connection::Impl {
     }
     ++pending.resends;
     ++st.counters.request_resends;
-    if (step == Step::kLogTocItems) ++st.log_toc.items_requested;
-    if (step == Step::kParamTocItems) ++st.param_toc.items_requested;
+    if (step == Step::kLogTocItems) log_tocs.CountItemResend();
+    if (step == Step::kParamTocItems) param_tocs.CountItemResend();
     pending.sent_ns = now_ns;
     SendPacket(pending.packet);
   }
@@ -356,39 +264,18 @@ struct Connection::Impl {
 
   void ResetPerConnection() {
     st.protocol_version = -1;
-    st.log_toc = TocStatus{};
-    st.param_toc = TocStatus{};
     st.warnings.clear();
-    st.blocks_active = 0;
-    log_toc = Toc{};
-    param_toc = Toc{};
+    log_tocs.Reset();
+    param_tocs.Reset();
     pending = Pending{};
-    writes.clear();
-    write_index = 0;
-    block_cursor = 0;
-    for (std::size_t i = 0; i < kBlockCount; ++i) {
-      blocks[i].active = false;
-      blocks[i].entries.clear();
-      blocks[i].types.clear();
-      blocks[i].bytes = 0;
-      st.blocks[i].active = false;
-      st.blocks[i].reason = blocks[i].wanted ? "not created yet" : "disabled by options";
-    }
-    ts_have = false;
-    have_position = false;
-    latest = EstimateSample{};
+    params.Reset();
+    blocks.Reset();
     ping_outstanding = false;
-    snap_have = false;
-    st.link.ack_rate = -1;
-    st.link.ack_source = AckSource::kNone;
-    st.link.echo_rtt_s = -1;
-    st.link.tx_packets_per_s = st.link.rx_packets_per_s = 0;
-    st.link.retries_last_s = 0;
+    quality.Reset(link->counters().has_acks);
   }
 
   void Adopt(std::unique_ptr<link::CrtpLink> l) {
     link = std::move(l);
-    link_has_acks = link->counters().has_acks;
     ResetPerConnection();
     st.uri = link->uri();
     last_downlink_ns = now_ns;
@@ -411,25 +298,16 @@ struct Connection::Impl {
   void ScheduleReopen(std::string reason) {
     reconnect_at_ns = now_ns + backoff_ns;
     reason += "; reopening in " + Ms(backoff_ns);
-    backoff_ns = std::min(backoff_ns * 2,
-                          static_cast<std::int64_t>(opt.reconnect_backoff_max_ms) * kNsPerMs);
+    backoff_ns = std::min(backoff_ns * 2, MsToNs(opt.reconnect_backoff_max_ms));
     reopen_pending = true;
     SetState(State::kLost, std::move(reason));
   }
 
   void Lose(std::string reason) {
-    if (link) {
-      const link::LinkCounters c = link->counters();
-      st.link.counters = c;
-    }
+    if (link) quality.Freeze(link->counters());
     link.reset();
     pending = Pending{};
-    for (std::size_t i = 0; i < kBlockCount; ++i) {
-      if (blocks[i].active) st.blocks[i].reason = "link lost";
-      blocks[i].active = false;
-      st.blocks[i].active = false;
-    }
-    st.blocks_active = 0;
+    blocks.OnLinkLost();
     had_loss = true;
     ScheduleReopen(std::move(reason));
   }
@@ -450,6 +328,11 @@ struct Connection::Impl {
     return "?";
   }
 
+  void EnterStep(Step s) {
+    step = s;
+    st.reason = StepName();
+  }
+
   // --- connect sequence ----------------------------------------------------------
 
   void OnVersion(std::uint8_t v) {
@@ -460,216 +343,81 @@ struct Connection::Impl {
            std::to_string(kMinProtocol) + " (no log/param V2)");
       return;
     }
-    step = Step::kLogTocInfo;
-    st.reason = StepName();
-    Request(crtp::LogTocInfoRequest{}, "the log TOC info request");
+    AskTocInfo(TocKind::kLog);
   }
 
-  // Shared by the log and param TOCs.
+  detail::TocFetcher& Fetcher(TocKind kind) {
+    return kind == TocKind::kLog ? log_tocs : param_tocs;
+  }
+
+  void AskTocInfo(TocKind kind) {
+    EnterStep(kind == TocKind::kLog ? Step::kLogTocInfo : Step::kParamTocInfo);
+    Request(Fetcher(kind).InfoRequest(), Fetcher(kind).InfoRequestName());
+  }
+
   void OnTocInfo(TocKind kind, std::uint16_t count, std::uint32_t crc) {
     Answered();
-    TocStatus& ts = kind == TocKind::kLog ? st.log_toc : st.param_toc;
-    Toc& toc = kind == TocKind::kLog ? log_toc : param_toc;
-    ts.count = count;
-    ts.crc = crc;
-    toc = Toc{};
-    toc.crc = crc;
-    bool corrupt = false;
-    std::optional<Toc> cached = cache.Load(kind, crc, &corrupt);
-    if (cached && cached->items.size() != count) {
-      cached.reset();
-      corrupt = true;
-    }
-    if (corrupt) {
-      st.warnings.push_back(std::string(ToString(kind)) + " TOC cache file " +
-                            cache.PathFor(kind, crc) + " was corrupt; downloading again");
-    }
-    if (cached) {
-      toc = std::move(*cached);
-      ts.from_cache = true;
+    crtp::Message next;
+    if (Fetcher(kind).OnInfo(count, crc, &st.warnings, &next)) {
       TocDone(kind);
       return;
     }
-    if (count == 0) {
-      StoreToc(kind);
-      TocDone(kind);
-      return;
-    }
-    step = kind == TocKind::kLog ? Step::kLogTocItems : Step::kParamTocItems;
-    st.reason = StepName();
-    toc_index = 0;
-    RequestTocItem(kind);
-  }
-
-  void RequestTocItem(TocKind kind) {
-    if (kind == TocKind::kLog) {
-      ++st.log_toc.items_requested;
-      Request(crtp::LogTocItemRequest{toc_index}, "a log TOC item request");
-    } else {
-      ++st.param_toc.items_requested;
-      Request(crtp::ParamTocItemRequest{toc_index}, "a param TOC item request");
-    }
+    EnterStep(kind == TocKind::kLog ? Step::kLogTocItems : Step::kParamTocItems);
+    Request(next, Fetcher(kind).ItemRequestName());
   }
 
   void OnTocItem(TocKind kind, std::uint16_t id, std::uint8_t type, const crtp::Name& group,
                  const crtp::Name& name) {
-    if (id != toc_index) {  // a late duplicate of an earlier item (cflib ignores it too)
-      ++st.counters.ignored_packets;
-      return;
-    }
-    Answered();
-    Toc& toc = kind == TocKind::kLog ? log_toc : param_toc;
-    const TocStatus& ts = kind == TocKind::kLog ? st.log_toc : st.param_toc;
-    toc.items.push_back(TocItem{id, type, std::string(group.view()), std::string(name.view())});
-    if (toc.items.size() < ts.count) {
-      ++toc_index;
-      RequestTocItem(kind);
-      return;
-    }
-    StoreToc(kind);
-    TocDone(kind);
-  }
-
-  void StoreToc(TocKind kind) {
-    std::string err;
-    if (!cache.Store(kind, kind == TocKind::kLog ? log_toc : param_toc, &err)) {
-      st.warnings.push_back(std::string("TOC cache: ") + err);
+    crtp::Message next;
+    switch (Fetcher(kind).OnItem(id, type, group, name, &st.warnings, &next)) {
+      case detail::TocFetcher::ItemOutcome::kIgnored: ++st.counters.ignored_packets; return;
+      case detail::TocFetcher::ItemOutcome::kNext:
+        Answered();
+        Request(next, Fetcher(kind).ItemRequestName());
+        return;
+      case detail::TocFetcher::ItemOutcome::kDone:
+        Answered();
+        TocDone(kind);
+        return;
     }
   }
 
   void TocDone(TocKind kind) {
-    (kind == TocKind::kLog ? st.log_toc : st.param_toc).known = true;
     if (kind == TocKind::kLog) {
-      step = Step::kParamTocInfo;
-      st.reason = StepName();
-      Request(crtp::ParamTocInfoRequest{}, "the param TOC info request");
-    } else {
-      StartParamWrites();
-    }
-  }
-
-  void PlanWrite(const std::string& full, double value) {
-    const TocItem* item = param_toc.Find(full);
-    if (item == nullptr) {
-      st.warnings.push_back("param " + full + " is not in the param TOC; not written");
+      AskTocInfo(TocKind::kParam);
       return;
     }
-    if ((item->type & crtp::kParamReadOnly) != 0) {
-      st.warnings.push_back("param " + full + " is read-only; not written");
-      return;
-    }
-    const auto type = static_cast<crtp::ParamType>(item->type & 0x0F);
-    crtp::Result<crtp::ParamValue> v = crtp::Error{crtp::ErrorCode::kBadValue, "param type"};
-    switch (type) {
-      case crtp::ParamType::kFloat:
-      case crtp::ParamType::kDouble: v = crtp::MakeParamFloat(type, value); break;
-      case crtp::ParamType::kFp16: break;  // no writer for half floats
-      default:
-        if (value != std::floor(value)) {
-          v = crtp::Error{crtp::ErrorCode::kBadValue, "integer param given a fraction"};
-        } else if ((item->type & 0x08) != 0) {
-          v = value < 0 ? crtp::Result<crtp::ParamValue>(
-                              crtp::Error{crtp::ErrorCode::kOutOfRange, "negative"})
-                        : crtp::MakeParamUint(type, static_cast<std::uint64_t>(value));
-        } else {
-          v = crtp::MakeParamInt(type, static_cast<std::int64_t>(value));
-        }
-    }
-    if (!v.ok()) {
-      st.warnings.push_back("param " + full + ": value " + std::to_string(value) +
-                            " does not fit its type (" + v.error().reason + "); not written");
-      return;
-    }
-    writes.push_back(ParamWrite{full, item->id, v.value()});
-  }
-
-  void StartParamWrites() {
-    writes.clear();
-    write_index = 0;
-    if (opt.controller >= 0) PlanWrite("stabilizer.controller", opt.controller);
-    for (const auto& [name, value] : opt.param_writes) PlanWrite(name, value);
-    step = Step::kParamWrites;
-    st.reason = StepName();
+    params.Plan(param_tocs.toc(), opt, &st.warnings);
+    EnterStep(Step::kParamWrites);
     NextParamWrite();
   }
 
   void NextParamWrite() {
-    if (write_index >= writes.size()) {
-      step = Step::kLogReset;
-      st.reason = StepName();
-      Request(crtp::LogReset{}, "the log reset");
+    if (const auto write = params.Current()) {
+      Request(*write, "a param write");
       return;
     }
-    const ParamWrite& w = writes[write_index];
-    Request(crtp::ParamWriteRequest{w.id, w.value}, "a param write");
+    EnterStep(Step::kLogReset);
+    Request(crtp::LogReset{}, "the log reset");
   }
 
   void OnParamWriteReply(const crtp::ParamWriteReply& r) {
-    if (write_index >= writes.size() || r.id != writes[write_index].id) return;
+    if (!params.OnReply(r, &st.warnings)) return;
     Answered();
-    if (r.value != writes[write_index].value) {
-      st.warnings.push_back("param " + writes[write_index].name +
-                            ": the firmware did not echo the value written");
-    }
-    ++write_index;
     NextParamWrite();
   }
 
-  // Looks the block's variables up by name and builds its entries.
-  bool PlanBlock(std::size_t i) {
-    Block& b = blocks[i];
-    BlockStatus& bs = st.blocks[i];
-    std::string missing;
-    for (const char* var : BlockSpecs()[i].vars) {
-      const TocItem* item = log_toc.Find(var);
-      if (item == nullptr) {
-        missing += missing.empty() ? var : std::string(", ") + var;
-        continue;
-      }
-      const std::uint8_t t = item->type & 0x0F;
-      const std::size_t size = crtp::LogTypeSize(t);
-      if (size == 0) {
-        missing += std::string(missing.empty() ? "" : ", ") + var + " (unknown type)";
-        continue;
-      }
-      b.entries.push_back(crtp::LogBlockEntry{static_cast<std::uint8_t>(t | (t << 4)), item->id});
-      b.types.push_back(t);
-      b.bytes += size;
-    }
-    if (!missing.empty()) {
-      bs.reason = "not in the log TOC: " + missing;
-    } else if (b.bytes > crtp::kMaxLogBlockBytes) {
-      bs.reason = "more than 26 data bytes";
-    } else {
-      return true;
-    }
-    st.warnings.push_back(bs.name + " block skipped: " + bs.reason);
-    b.entries.clear();
-    b.types.clear();
-    b.bytes = 0;
-    return false;
-  }
-
   void NextBlock() {
-    while (block_cursor < kBlockCount) {
-      if (blocks[block_cursor].wanted && PlanBlock(block_cursor)) {
-        crtp::LogCreateBlock m;
-        m.block_id = st.blocks[block_cursor].block_id;
-        for (const auto& e : blocks[block_cursor].entries) m.entries.push_back(e);
-        step = Step::kBlockCreate;
-        st.reason = StepName();
-        Request(m, "a log block create");
-        return;
-      }
-      ++block_cursor;
+    if (const auto create = blocks.NextCreate(log_tocs.toc(), &st.warnings)) {
+      EnterStep(Step::kBlockCreate);
+      Request(*create, "a log block create");
+      return;
     }
     Connected();
   }
 
   void BlockFailed(const std::string& why) {
-    st.blocks[block_cursor].reason = why;
-    st.warnings.push_back(st.blocks[block_cursor].name + " block skipped: " + why);
-    ++block_cursor;
+    blocks.CurrentFailed(why, &st.warnings);
     NextBlock();
   }
 
@@ -680,23 +428,19 @@ struct Connection::Impl {
       if (r.error_code != 0) {
         st.warnings.push_back("log reset answered errno " + std::to_string(r.error_code));
       }
-      block_cursor = 0;
+      blocks.Rewind();
       NextBlock();
       return;
     }
-    if (block_cursor >= kBlockCount || r.block_id != st.blocks[block_cursor].block_id) return;
+    if (!blocks.IsCurrent(r.block_id)) return;
     if (step == Step::kBlockCreate && r.command == kCmdCreateBlockV2) {
       Answered();
       if (r.error_code != 0 && r.error_code != kEexist) {
         BlockFailed("create refused, errno " + std::to_string(r.error_code));
         return;
       }
-      step = Step::kBlockStart;
-      st.reason = StepName();
-      const int period_10ms = std::clamp(st.blocks[block_cursor].period_ms / 10, 1, 255);
-      Request(crtp::LogStartBlock{st.blocks[block_cursor].block_id,
-                                  static_cast<std::uint8_t>(period_10ms)},
-              "a log block start");
+      EnterStep(Step::kBlockStart);
+      Request(blocks.StartRequest(), "a log block start");
       return;
     }
     if (step == Step::kBlockStart && r.command == kCmdStartLogging) {
@@ -705,11 +449,7 @@ struct Connection::Impl {
         BlockFailed("start refused, errno " + std::to_string(r.error_code));
         return;
       }
-      blocks[block_cursor].active = true;
-      st.blocks[block_cursor].active = true;
-      st.blocks[block_cursor].reason.clear();
-      ++st.blocks_active;
-      ++block_cursor;
+      blocks.CurrentStarted();
       NextBlock();
     }
   }
@@ -720,234 +460,127 @@ struct Connection::Impl {
     ++st.counters.connects;
     if (had_loss) ++st.counters.reconnects;
     reopen_pending = false;
-    backoff_ns = static_cast<std::int64_t>(opt.reconnect_backoff_ms) * kNsPerMs;
+    backoff_ns = MsToNs(opt.reconnect_backoff_ms);
     std::string reason = "connected, protocol " + std::to_string(st.protocol_version) + ", " +
-                         std::to_string(st.blocks_active) + " log blocks";
+                         std::to_string(blocks.active_count()) + " log blocks";
     if (!st.warnings.empty()) reason += " (" + std::to_string(st.warnings.size()) + " warnings)";
-    last_log_ns = now_ns;
+    blocks.StartStallWindow(now_ns);
     SetState(State::kConnected, reason);
   }
 
   // --- downlink ----------------------------------------------------------------
 
-  std::int64_t Unwrap(std::uint32_t raw) {
-    raw &= 0xFFFFFFu;
-    if (!ts_have) {
-      ts_have = true;
-      ts_last_raw = raw;
-      ts_last = raw;
-      return ts_last;
+  void OnDecodeError(const crtp::Error& e) {
+    const crtp::ErrorCode c = e.code;
+    if (c == crtp::ErrorCode::kUnknownPort || c == crtp::ErrorCode::kUnsupportedPort ||
+        c == crtp::ErrorCode::kUnknownChannel || c == crtp::ErrorCode::kUnknownType) {
+      ++st.counters.ignored_packets;  // traffic we have no use for (mem, ...)
+    } else {
+      ++st.counters.decode_errors;
+      st.last_decode_error = e.reason;
     }
-    // Signed 24-bit difference: tolerates small reordering across blocks.
-    std::int32_t d = static_cast<std::int32_t>((raw - ts_last_raw) & 0xFFFFFFu);
-    if (d >= (1 << 23)) d -= (1 << 24);
-    ts_last += d;
-    ts_last_raw = raw;
-    return ts_last;
   }
 
   void OnLogData(const crtp::LogData& d) {
-    std::size_t i = 0;
-    while (i < kBlockCount && st.blocks[i].block_id != d.block_id) ++i;
-    if (i == kBlockCount || !blocks[i].active) {
-      ++st.counters.ignored_packets;  // a block of an earlier session, or not ours
-      return;
+    switch (blocks.OnLogData(d, now_ns)) {
+      case detail::LogBlocks::RecordOutcome::kDecoded: break;
+      case detail::LogBlocks::RecordOutcome::kNotOurs: ++st.counters.ignored_packets; break;
+      case detail::LogBlocks::RecordOutcome::kBadLength: ++st.counters.decode_errors; break;
     }
-    const Block& b = blocks[i];
-    if (d.values.size() != b.bytes) {
-      ++st.counters.decode_errors;
-      return;
+  }
+
+  void OnVersionReply(const crtp::ProtocolVersionReply& v) {
+    if (step == Step::kProbe && pending.active) {
+      OnVersion(v.version);
+    } else if (ping_outstanding) {
+      ping_outstanding = false;
+      quality.set_rtt_s(static_cast<double>(Stamp() - ping_rtt_start) * 1e-9);
     }
-    float v[6] = {};
-    std::size_t off = 0;
-    for (std::size_t k = 0; k < b.types.size() && k < 6; ++k) {
-      v[k] = ReadLogValue(b.types[k], d.values.data() + off);
-      off += crtp::LogTypeSize(b.types[k]);
-    }
-    const std::int64_t fw_ms = Unwrap(d.timestamp_ms);
-    last_log_ns = now_ns;
-    ++st.counters.log_packets;
-    ++st.blocks[i].packets;
-    switch (i) {
-      case kImu: {
-        ImuSample s{fw_ms, {v[0], v[1], v[2]}, {v[3], v[4], v[5]}, now_ns};
-        if (on_imu) on_imu(s);
-        break;
-      }
-      case kPosition: {
-        latest.p_m = {v[0], v[1], v[2]};
-        latest.v_mps = {v[3], v[4], v[5]};
-        latest.position_firmware_ms = fw_ms;
-        latest.has_position = true;
-        if (!blocks[kQuaternion].active) {
-          EstimateSample s = latest;
-          s.firmware_ms = fw_ms;
-          s.has_quaternion = false;
-          s.q_xyzw = {0, 0, 0, 1};
-          s.host_ns = now_ns;
-          if (on_estimate) on_estimate(s);
+  }
+
+  // A reply of the connect sequence: used when it is what the current step waits for.
+  bool OnSequenceReply(const crtp::Message& m) {
+    switch (step) {
+      case Step::kLogTocInfo:
+        if (const auto* i = std::get_if<crtp::LogTocInfo>(&m)) {
+          OnTocInfo(TocKind::kLog, i->count, i->crc);
+          return true;
         }
-        break;
-      }
-      case kQuaternion: {
-        EstimateSample s = latest;
-        s.q_xyzw = {v[0], v[1], v[2], v[3]};
-        s.has_quaternion = true;
-        s.firmware_ms = fw_ms;
-        s.host_ns = now_ns;
-        if (on_estimate) on_estimate(s);
-        break;
-      }
-      case kBattery: {
-        BatterySample s{fw_ms, v[0], now_ns};
-        if (on_battery) on_battery(s);
-        break;
-      }
-      default: break;
+        return false;
+      case Step::kLogTocItems:
+        if (const auto* i = std::get_if<crtp::LogTocItem>(&m)) {
+          OnTocItem(TocKind::kLog, i->id, i->type, i->group, i->name);
+          return true;
+        }
+        return false;
+      case Step::kParamTocInfo:
+        if (const auto* i = std::get_if<crtp::ParamTocInfo>(&m)) {
+          OnTocInfo(TocKind::kParam, i->count, i->crc);
+          return true;
+        }
+        return false;
+      case Step::kParamTocItems:
+        if (const auto* i = std::get_if<crtp::ParamTocItem>(&m)) {
+          OnTocItem(TocKind::kParam, i->id, i->metadata, i->group, i->name);
+          return true;
+        }
+        return false;
+      case Step::kParamWrites:
+        if (const auto* r = std::get_if<crtp::ParamWriteReply>(&m)) {
+          OnParamWriteReply(*r);
+          return true;
+        }
+        return false;
+      case Step::kLogReset:
+      case Step::kBlockCreate:
+      case Step::kBlockStart:
+        if (const auto* r = std::get_if<crtp::LogControlReply>(&m)) {
+          OnLogControl(*r);
+          return true;
+        }
+        return false;
+      default: return false;
     }
   }
 
   void Handle(const crtp::Packet& p) {
     const auto dec = crtp::Decode(p, crtp::Direction::kFromCrazyflie);
     if (!dec.ok()) {
-      const crtp::ErrorCode c = dec.error().code;
-      if (c == crtp::ErrorCode::kUnknownPort || c == crtp::ErrorCode::kUnsupportedPort ||
-          c == crtp::ErrorCode::kUnknownChannel || c == crtp::ErrorCode::kUnknownType) {
-        ++st.counters.ignored_packets;  // traffic we have no use for (mem, ...)
-      } else {
-        ++st.counters.decode_errors;
-        st.last_decode_error = dec.error().reason;
-      }
+      OnDecodeError(dec.error());
       return;
     }
     const crtp::Message& m = dec.value();
     if (const auto* d = std::get_if<crtp::LogData>(&m)) {
       OnLogData(*d);
-      return;
-    }
-    if (const auto* v = std::get_if<crtp::ProtocolVersionReply>(&m)) {
-      if (step == Step::kProbe && pending.active) {
-        OnVersion(v->version);
-      } else if (ping_outstanding) {
-        ping_outstanding = false;
-        st.link.rtt_s = static_cast<double>(Stamp() - ping_rtt_start) * 1e-9;
-      }
-      return;
-    }
-    if (const auto* c = std::get_if<crtp::ConsoleText>(&m)) {
+    } else if (const auto* v = std::get_if<crtp::ProtocolVersionReply>(&m)) {
+      OnVersionReply(*v);
+    } else if (const auto* c = std::get_if<crtp::ConsoleText>(&m)) {
       if (on_console) {
         on_console(std::string_view(reinterpret_cast<const char*>(c->text.data()), c->text.size()));
       }
-      return;
+    } else if (!OnSequenceReply(m)) {
+      ++st.counters.ignored_packets;
     }
-    bool used = false;
-    switch (step) {
-      case Step::kLogTocInfo:
-        if (const auto* i = std::get_if<crtp::LogTocInfo>(&m)) {
-          used = true;
-          OnTocInfo(TocKind::kLog, i->count, i->crc);
-        }
-        break;
-      case Step::kLogTocItems:
-        if (const auto* i = std::get_if<crtp::LogTocItem>(&m)) {
-          used = true;
-          OnTocItem(TocKind::kLog, i->id, i->type, i->group, i->name);
-        }
-        break;
-      case Step::kParamTocInfo:
-        if (const auto* i = std::get_if<crtp::ParamTocInfo>(&m)) {
-          used = true;
-          OnTocInfo(TocKind::kParam, i->count, i->crc);
-        }
-        break;
-      case Step::kParamTocItems:
-        if (const auto* i = std::get_if<crtp::ParamTocItem>(&m)) {
-          used = true;
-          OnTocItem(TocKind::kParam, i->id, i->metadata, i->group, i->name);
-        }
-        break;
-      case Step::kParamWrites:
-        if (const auto* r = std::get_if<crtp::ParamWriteReply>(&m)) {
-          used = true;
-          OnParamWriteReply(*r);
-        }
-        break;
-      case Step::kLogReset:
-      case Step::kBlockCreate:
-      case Step::kBlockStart:
-        if (const auto* r = std::get_if<crtp::LogControlReply>(&m)) {
-          used = true;
-          OnLogControl(*r);
-        }
-        break;
-      default: break;
-    }
-    if (!used) ++st.counters.ignored_packets;
   }
 
   // --- per-Poll housekeeping -------------------------------------------------
 
-  void UpdateQuality() {
-    if (!link) return;
-    const link::LinkCounters c = link->counters();
-    st.link.counters = c;
-    st.link.retries = c.attempts >= c.packets_sent ? c.attempts - c.packets_sent : 0;
-    st.link.send_failures = c.send_failures;
-    if (!snap_have) {
-      snap_have = true;
-      snap_ns = now_ns;
-      snap = c;
-      return;
-    }
-    if (now_ns - snap_ns < 1000 * kNsPerMs) return;
-    const std::uint64_t d_att = c.attempts - snap.attempts;
-    const std::uint64_t d_ack = c.acked - snap.acked;
-    const std::uint64_t d_sent = c.packets_sent - snap.packets_sent;
-    const double window_s = static_cast<double>(now_ns - snap_ns) * 1e-9;
-    st.link.tx_packets_per_s = static_cast<double>(d_sent) / window_s;
-    st.link.rx_packets_per_s =
-        static_cast<double>(c.packets_received - snap.packets_received) / window_s;
-    if (c.has_acks) {
-      st.link.ack_source = AckSource::kRadioAcks;
-      st.link.ack_rate =
-          d_att == 0 ? -1.0 : static_cast<double>(d_ack) / static_cast<double>(d_att);
-    } else {
-      // No acks (UDP): the share of null packets echoed, once the peer has
-      // shown it echoes at all (CrazySim's plugin does; a bare firmware or a
-      // double may not, and then nothing is known: -1, not a made-up 1).
-      const std::uint64_t d_req = c.echo_requests - snap.echo_requests;
-      const std::uint64_t d_rep = c.echo_replies - snap.echo_replies;
-      const bool echoes = c.echo_replies > 0 && d_req > 0;
-      st.link.ack_source = echoes ? AckSource::kNullEchoes : AckSource::kNone;
-      st.link.ack_rate =
-          echoes ? std::min(1.0, static_cast<double>(d_rep) / static_cast<double>(d_req)) : -1.0;
-    }
-    st.link.echo_rtt_s = c.echo_rtt_s;
-    st.link.retries_last_s = d_att >= d_sent ? d_att - d_sent : 0;
-    snap_ns = now_ns;
-    snap = c;
-  }
-
-  void Poll(std::int64_t now) {
-    now_ns = std::max(now_ns, now);
+  // Opens (or reopens, after the backoff) when there is no link; false when
+  // there still is none.
+  bool EnsureLink() {
     if (!link && initial_link) {
       opened_once = true;
       Adopt(std::move(initial_link));
     }
-    if (!link) {
-      if (!opened_once || now_ns >= reconnect_at_ns) {
-        opened_once = true;
-        Open();
-      }
-      if (!link) return;
+    if (!link && (!opened_once || now_ns >= reconnect_at_ns)) {
+      opened_once = true;
+      Open();
     }
-    if (link->lost()) {
-      Lose("the link reports the Crazyflie lost");
-      return;
-    }
-    CheckRequestTimeout();
-    const std::int64_t budget_end =
-        clock ? clock() + static_cast<std::int64_t>(opt.poll_budget_ms) * kNsPerMs : 0;
+    return link != nullptr;
+  }
+
+  void Drain() {
+    const std::int64_t budget_end = clock ? clock() + MsToNs(opt.poll_budget_ms) : 0;
     for (int i = 0; link && i < opt.max_packets_per_poll; ++i) {
       if (clock && i > 0 && clock() >= budget_end) break;
       crtp::Packet p;
@@ -956,59 +589,92 @@ struct Connection::Impl {
       last_downlink_ns = now_ns;
       Handle(p);
     }
-    if (!link) return;
-    const std::int64_t timeout_ns = static_cast<std::int64_t>(opt.link_timeout_ms) * kNsPerMs;
+  }
+
+  // Declares the link lost when the downlink or the log records stopped;
+  // true when it did.
+  bool CheckSilence() {
+    const std::int64_t timeout_ns = MsToNs(opt.link_timeout_ms);
     if (now_ns - last_downlink_ns >= timeout_ns) {
       Lose(std::string("no downlink packet for ") + Ms(now_ns - last_downlink_ns) + " (" +
            (st.state == State::kConnected ? "connected" : StepName()) + ")");
-      return;
+      return true;
     }
-    if (st.state == State::kConnected && st.blocks_active > 0 && opt.log_stall_ms > 0 &&
-        now_ns - last_log_ns >= static_cast<std::int64_t>(opt.log_stall_ms) * kNsPerMs) {
+    if (st.state == State::kConnected && blocks.active_count() > 0 && opt.log_stall_ms > 0 &&
+        now_ns - blocks.last_record_ns() >= MsToNs(opt.log_stall_ms)) {
       ++st.counters.log_stalls;
-      Lose("no log record for " + Ms(now_ns - last_log_ns) + " with " +
-           std::to_string(st.blocks_active) + " log blocks active (rebooted?)");
+      Lose("no log record for " + Ms(now_ns - blocks.last_record_ns()) + " with " +
+           std::to_string(blocks.active_count()) + " log blocks active (rebooted?)");
+      return true;
+    }
+    return false;
+  }
+
+  void ResendSetpoint() {
+    // Re-send only once this link's protocol is known (it picks the encoding).
+    if (!setpoint_valid || st.protocol_version < 0) return;
+    if (now_ns >= setpoint_until_ns) {
+      setpoint_valid = false;  // expired: let the firmware's watchdog act
+    } else if (now_ns - setpoint_last_ns >= MsToNs(opt.setpoint_resend_ms)) {
+      setpoint_last_ns = now_ns;
+      if (SendPacket(setpoint)) ++st.counters.setpoint_resends;
+    }
+  }
+
+  void RepeatEstop() {
+    if (estop_packets.empty() || quality.link_has_acks() || now_ns >= estop_repeat_until_ns ||
+        now_ns - estop_last_ns < Connection::kEstopRepeat_ms * kNsPerMs) {
       return;
     }
-    // Re-send only once this link's protocol is known (it picks the encoding).
-    if (setpoint_valid && st.protocol_version >= 0) {
-      if (now_ns >= setpoint_until_ns) {
-        setpoint_valid = false;  // expired: let the firmware's watchdog act
-      } else if (now_ns - setpoint_last_ns >=
-                 static_cast<std::int64_t>(opt.setpoint_resend_ms) * kNsPerMs) {
-        setpoint_last_ns = now_ns;
-        if (SendPacket(setpoint)) ++st.counters.setpoint_resends;
-      }
+    estop_last_ns = now_ns;
+    for (const crtp::Packet& p : estop_packets)
+      if (SendPacket(p)) ++st.counters.estop_resends;
+  }
+
+  void PingIfQuiet() {
+    if (st.state != State::kConnected ||
+        now_ns - last_downlink_ns < MsToNs(opt.link_timeout_ms) / 2 ||
+        (ping_outstanding && now_ns - ping_sent_ns < MsToNs(opt.request_timeout_ms))) {
+      return;
     }
-    if (!estop_packets.empty() && !link_has_acks && now_ns < estop_repeat_until_ns &&
-        now_ns - estop_last_ns >= Connection::kEstopRepeat_ms * kNsPerMs) {
-      estop_last_ns = now_ns;
-      for (const crtp::Packet& p : estop_packets)
-        if (SendPacket(p)) ++st.counters.estop_resends;
-    }
-    if (st.state == State::kConnected && now_ns - last_downlink_ns >= timeout_ns / 2 &&
-        (!ping_outstanding ||
-         now_ns - ping_sent_ns >= static_cast<std::int64_t>(opt.request_timeout_ms) * kNsPerMs)) {
-      // Quiet downlink (no log block running?): ask something that is always answered.
-      ping_outstanding = true;
-      ping_sent_ns = now_ns;
-      ping_rtt_start = Stamp();
-      ++st.counters.pings;
-      SendMessage(crtp::ProtocolVersionRequest{});
-    }
-    if (link && now_ns - last_uplink_ns >= static_cast<std::int64_t>(opt.keepalive_ms) * kNsPerMs) {
+    // Quiet downlink (no log block running?): ask something that is always answered.
+    ping_outstanding = true;
+    ping_sent_ns = now_ns;
+    ping_rtt_start = Stamp();
+    ++st.counters.pings;
+    SendMessage(crtp::ProtocolVersionRequest{});
+  }
+
+  void KeepAlive() {
+    if (!link) return;
+    if (now_ns - last_uplink_ns >= MsToNs(opt.keepalive_ms)) {
       ++st.counters.keepalives;
-      last_echo_probe_ns = now_ns;
-      SendMessage(crtp::NullPacket{});
-    } else if (link && !link_has_acks &&
-               now_ns - last_echo_probe_ns >= kEchoProbePeriod_ms * kNsPerMs) {
+    } else if (quality.EchoProbeDue(now_ns)) {
       // No acks on this medium: a null packet twice a second, whose echo
       // is the link quality measure (even while setpoints keep it busy).
       ++st.counters.echo_probes;
-      last_echo_probe_ns = now_ns;
-      SendMessage(crtp::NullPacket{});
+    } else {
+      return;
     }
-    UpdateQuality();
+    quality.NullSent(now_ns);
+    SendMessage(crtp::NullPacket{});
+  }
+
+  void Poll(std::int64_t now) {
+    now_ns = std::max(now_ns, now);
+    if (!EnsureLink()) return;
+    if (link->lost()) {
+      Lose("the link reports the Crazyflie lost");
+      return;
+    }
+    CheckRequestTimeout();
+    Drain();
+    if (!link || CheckSilence()) return;
+    ResendSetpoint();
+    RepeatEstop();
+    PingIfQuiet();
+    KeepAlive();
+    if (link) quality.Update(link->counters(), now_ns);
   }
 };
 
@@ -1045,9 +711,13 @@ Connection::LinkFactory Connection::FactoryFor(link::LinkUri uri) {
   return [uri = std::move(uri)] { return link::OpenLink(uri); };
 }
 
-void Connection::set_imu_callback(ImuCallback cb) { impl_->on_imu = std::move(cb); }
-void Connection::set_estimate_callback(EstimateCallback cb) { impl_->on_estimate = std::move(cb); }
-void Connection::set_battery_callback(BatteryCallback cb) { impl_->on_battery = std::move(cb); }
+void Connection::set_imu_callback(ImuCallback cb) { impl_->blocks.set_imu_callback(std::move(cb)); }
+void Connection::set_estimate_callback(EstimateCallback cb) {
+  impl_->blocks.set_estimate_callback(std::move(cb));
+}
+void Connection::set_battery_callback(BatteryCallback cb) {
+  impl_->blocks.set_battery_callback(std::move(cb));
+}
 void Connection::set_console_callback(ConsoleCallback cb) { impl_->on_console = std::move(cb); }
 void Connection::set_state_callback(StateCallback cb) { impl_->on_state = std::move(cb); }
 void Connection::set_clock(Clock clock) { impl_->clock = std::move(clock); }
@@ -1132,9 +802,9 @@ bool Connection::SendEmergencyStop() {
 
 State Connection::state() const { return impl_->st.state; }
 int Connection::protocol_version() const { return impl_->st.protocol_version; }
-Status Connection::status() const { return impl_->st; }
-const Toc& Connection::log_toc() const { return impl_->log_toc; }
-const Toc& Connection::param_toc() const { return impl_->param_toc; }
+Status Connection::status() const { return impl_->Snapshot(); }
+const Toc& Connection::log_toc() const { return impl_->log_tocs.toc(); }
+const Toc& Connection::param_toc() const { return impl_->param_tocs.toc(); }
 const ConnectionOptions& Connection::options() const { return impl_->opt; }
 
 }  // namespace sblimp::connection
