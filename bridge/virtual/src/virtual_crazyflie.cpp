@@ -282,6 +282,175 @@ void VirtualCrazyflie::HandlePacket(const crtp::Packet& uplink, std::int64_t now
   for (const auto& p : all) PushReply(p, out);
 }
 
+// ------------------------------------------------------------- commands ---
+//
+// The uplink commands, dispatched by a table as the firmware's
+// crtp_commander_generic.c dispatches setpoint types through
+// packetDecoders[]: here the key is the decoded message's kind (the codec
+// has already mapped port/channel/type to it), the value the handler. A
+// kind with no handler is valid but has nothing behind it here (hover,
+// zdistance, manual, RPYT, the high-level commander): counted as ignored.
+
+struct VirtualCrazyflie::Commands {
+  struct Call {
+    const crtp::Packet& packet;
+    const crtp::Message& message;
+    std::int64_t now_ns;
+    Replies* out;
+  };
+  using Handler = void (*)(VirtualCrazyflie& cf, const Call& c);
+  using Table = std::array<Handler, std::variant_size_v<crtp::Message>>;
+
+  template <typename T>
+  static constexpr std::size_t Kind() {
+    return VariantIndex<T, crtp::Message>::value;
+  }
+
+  static const Table& Handlers();
+
+  static void Nothing(VirtualCrazyflie&, const Call&) {}
+
+  static void Version(VirtualCrazyflie& cf, const Call& c) {
+    cf.Reply(crtp::ProtocolVersionReply{static_cast<std::uint8_t>(cf.params_.protocol_version)},
+             c.out);
+  }
+
+  // --- log TOC
+  static void LogTocInfo(VirtualCrazyflie& cf, const Call& c) {
+    std::size_t n = 0;
+    (void)LogToc(&n);
+    cf.Reply(crtp::LogTocInfo{static_cast<std::uint16_t>(n), LogTocCrc(),
+                              static_cast<std::uint8_t>(kMaxLogBlocks),
+                              static_cast<std::uint8_t>(kMaxLogOps)},
+             c.out);
+  }
+  static void LogTocItem(VirtualCrazyflie& cf, const Call& c) {
+    const auto& q = std::get<crtp::LogTocItemRequest>(c.message);
+    std::size_t n = 0;
+    const LogTocEntry* t = LogToc(&n);
+    if (q.index >= n) {
+      // log.c's "index out of range": the command byte alone (the codec
+      // has no struct for it).
+      crtp::Packet reply(crtp::MakeHeader(crtp::Port::kLog, 0, 0));
+      (void)reply.push_back(2);
+      cf.PushReply(reply, c.out);
+      return;
+    }
+    const LogTocEntry& e = t[q.index];
+    cf.Reply(crtp::LogTocItem{q.index, e.type, MakeName(e.group), MakeName(e.name)}, c.out);
+  }
+  static void LogControl(VirtualCrazyflie& cf, const Call& c) {
+    cf.OnLogControl(c.packet, c.message, c.now_ns, c.out);
+  }
+
+  // --- param
+  static void Param(VirtualCrazyflie& cf, const Call& c) { cf.OnParam(c.message, c.out); }
+
+  // --- commander
+  static void Stop(VirtualCrazyflie& cf, const Call& c) {
+    cf.stop_ = true;
+    cf.has_setpoint_ = true;
+    cf.setpoint_valid_from_ns_ = c.now_ns;
+    cf.setpoint_kind_ = SetpointKind::kNone;
+  }
+  static void Setpoint(VirtualCrazyflie& cf, const Call& c) { cf.OnSetpoint(c.message, c.now_ns); }
+  static void NotifySetpointStop(VirtualCrazyflie& cf, const Call& c) {
+    const auto& s = std::get<crtp::NotifySetpointStop>(c.message);
+    // Valid remain_valid_ms longer, then the watchdog ages it (no
+    // high-level commander here to take over); never extends it.
+    const std::int64_t stale_from = c.now_ns +
+                                    static_cast<std::int64_t>(s.remain_valid_ms) * kNsPerMs -
+                                    SecondsToNs(cf.params_.hold_after_s);
+    cf.setpoint_valid_from_ns_ = std::min(cf.setpoint_valid_from_ns_, stale_from);
+  }
+
+  // --- localization
+  static void ExtPos(VirtualCrazyflie& cf, const Call& c) {
+    const auto& e = std::get<crtp::ExtPos>(c.message);
+    cf.OnPosition(Eigen::Vector3d(e.x_m, e.y_m, e.z_m), c.now_ns);
+  }
+  static void ExtPose(VirtualCrazyflie& cf, const Call& c) {
+    const auto& e = std::get<crtp::ExtPose>(c.message);
+    cf.OnPose(Eigen::Vector3d(e.x_m, e.y_m, e.z_m),
+              Eigen::Quaterniond(static_cast<double>(e.qw), static_cast<double>(e.qx),
+                                 static_cast<double>(e.qy), static_cast<double>(e.qz)),
+              c.now_ns);
+  }
+  static void PackedExtPos(VirtualCrazyflie& cf, const Call& c) {
+    for (const auto& it : std::get<crtp::PackedExtPos>(c.message).items) {
+      if (it.id != cf.params_.radio_address_low_byte) {
+        ++cf.counters_.packed_items_for_others;
+        continue;
+      }
+      cf.OnPosition(Eigen::Vector3d(it.x_mm, it.y_mm, it.z_mm) / 1000.0, c.now_ns);
+    }
+  }
+  static void PackedExtPose(VirtualCrazyflie& cf, const Call& c) {
+    for (const auto& it : std::get<crtp::PackedExtPose>(c.message).items) {
+      if (it.id != cf.params_.radio_address_low_byte) {
+        ++cf.counters_.packed_items_for_others;
+        continue;
+      }
+      const auto q = crtp::DecompressQuaternion(it.quat_compressed);  // x, y, z, w
+      cf.OnPose(Eigen::Vector3d(it.x_mm, it.y_mm, it.z_mm) / 1000.0,
+                Eigen::Quaterniond(q[3], q[0], q[1], q[2]), c.now_ns);
+    }
+  }
+
+  // --- emergency stop, supervisor
+  static void EmergencyStop(VirtualCrazyflie& cf, const Call&) { cf.LatchEmergencyStop(); }
+  static void EmergencyStopWatchdog(VirtualCrazyflie& cf, const Call& c) {
+    cf.estop_watchdog_armed_ = true;
+    cf.estop_watchdog_fed_ns_ = c.now_ns;
+  }
+  static void Arming(VirtualCrazyflie& cf, const Call& c) {
+    // The CF 2.1 auto-arms: an arm request succeeds, a disarm is refused.
+    cf.Reply(crtp::ArmingReply{std::get<crtp::ArmingRequest>(c.message).arm, true}, c.out);
+  }
+  static void CrashRecovery(VirtualCrazyflie& cf, const Call& c) {
+    cf.Reply(crtp::CrashRecoveryReply{true, !(cf.locked_ || cf.estop_)}, c.out);
+  }
+  static void SupervisorState(VirtualCrazyflie& cf, const Call& c) {
+    cf.Reply(crtp::SupervisorState{static_cast<std::uint16_t>(
+                 cf.LogValue(LogVar::kSupervisorInfo, c.now_ns, nullptr))},
+             c.out);
+  }
+};
+
+const VirtualCrazyflie::Commands::Table& VirtualCrazyflie::Commands::Handlers() {
+  using namespace crtp;  // NOLINT: the message types read better unqualified here
+  static const Table table = [] {
+    Table t{};  // null: valid, nothing behind it here
+    t[Kind<NullPacket>()] = Nothing;
+    t[Kind<SafelinkEnable>()] = Nothing;
+    t[Kind<ProtocolVersionRequest>()] = Version;
+    t[Kind<LogTocInfoRequest>()] = LogTocInfo;
+    t[Kind<LogTocItemRequest>()] = LogTocItem;
+    for (std::size_t k : {Kind<LogReset>(), Kind<LogCreateBlock>(), Kind<LogAppendBlock>(),
+                          Kind<LogStartBlock>(), Kind<LogStopBlock>(), Kind<LogDeleteBlock>()})
+      t[k] = LogControl;
+    for (std::size_t k : {Kind<ParamTocInfoRequest>(), Kind<ParamTocItemRequest>(),
+                          Kind<ParamReadRequest>(), Kind<ParamWriteRequest>(),
+                          Kind<ParamSetByName>()})
+      t[k] = Param;
+    t[Kind<crtp::Stop>()] = Stop;
+    for (std::size_t k : {Kind<VelocityWorld>(), Kind<FullState>(), Kind<Position>()})
+      t[k] = Setpoint;
+    t[Kind<crtp::NotifySetpointStop>()] = NotifySetpointStop;
+    t[Kind<crtp::ExtPos>()] = ExtPos;
+    t[Kind<crtp::ExtPose>()] = ExtPose;
+    t[Kind<crtp::PackedExtPos>()] = PackedExtPos;
+    t[Kind<crtp::PackedExtPose>()] = PackedExtPose;
+    t[Kind<crtp::EmergencyStop>()] = EmergencyStop;
+    t[Kind<crtp::EmergencyStopWatchdog>()] = EmergencyStopWatchdog;
+    t[Kind<ArmingRequest>()] = Arming;
+    t[Kind<CrashRecoveryRequest>()] = CrashRecovery;
+    t[Kind<SupervisorStateRequest>()] = SupervisorState;
+    return t;
+  }();
+  return table;
+}
+
 void VirtualCrazyflie::Execute(const crtp::Packet& p, std::int64_t now_ns, Replies* out) {
   const auto decoded = crtp::Decode(p, crtp::Direction::kToCrazyflie);
   const std::uint8_t port = p.port_number();
@@ -315,134 +484,12 @@ void VirtualCrazyflie::Execute(const crtp::Packet& p, std::int64_t now_ns, Repli
     return;
   }
   ++counters_.by_kind[m.index()];
-
-  using namespace crtp;  // NOLINT: the message types read better unqualified here
-  if (std::holds_alternative<NullPacket>(m) || std::holds_alternative<SafelinkEnable>(m)) return;
-  if (std::holds_alternative<ProtocolVersionRequest>(m)) {
-    Reply(ProtocolVersionReply{static_cast<std::uint8_t>(version)}, out);
+  const Commands::Handler handler = Commands::Handlers()[m.index()];
+  if (handler == nullptr) {
+    ++counters_.ignored;
     return;
   }
-  // --- log TOC
-  if (std::holds_alternative<LogTocInfoRequest>(m)) {
-    std::size_t n = 0;
-    (void)LogToc(&n);
-    Reply(LogTocInfo{static_cast<std::uint16_t>(n), LogTocCrc(),
-                     static_cast<std::uint8_t>(kMaxLogBlocks), static_cast<std::uint8_t>(kMaxLogOps)},
-          out);
-    return;
-  }
-  if (const auto* q = std::get_if<LogTocItemRequest>(&m)) {
-    std::size_t n = 0;
-    const LogTocEntry* t = LogToc(&n);
-    if (q->index >= n) {
-      // log.c's "index out of range": the command byte alone (the codec
-      // has no struct for it).
-      Packet reply(MakeHeader(Port::kLog, 0, 0));
-      (void)reply.push_back(2);
-      PushReply(reply, out);
-      return;
-    }
-    const LogTocEntry& e = t[q->index];
-    Reply(LogTocItem{q->index, e.type, MakeName(e.group), MakeName(e.name)}, out);
-    return;
-  }
-  if (std::holds_alternative<LogReset>(m) || std::holds_alternative<LogCreateBlock>(m) ||
-      std::holds_alternative<LogAppendBlock>(m) || std::holds_alternative<LogStartBlock>(m) ||
-      std::holds_alternative<LogStopBlock>(m) || std::holds_alternative<LogDeleteBlock>(m)) {
-    OnLogControl(p, m, now_ns, out);
-    return;
-  }
-  // --- param
-  if (std::holds_alternative<ParamTocInfoRequest>(m) ||
-      std::holds_alternative<ParamTocItemRequest>(m) ||
-      std::holds_alternative<ParamReadRequest>(m) || std::holds_alternative<ParamWriteRequest>(m) ||
-      std::holds_alternative<ParamSetByName>(m)) {
-    OnParam(m, out);
-    return;
-  }
-  // --- commander
-  if (std::holds_alternative<Stop>(m)) {
-    stop_ = true;
-    has_setpoint_ = true;
-    setpoint_valid_from_ns_ = now_ns;
-    setpoint_kind_ = SetpointKind::kNone;
-    return;
-  }
-  if (std::holds_alternative<VelocityWorld>(m) || std::holds_alternative<FullState>(m) ||
-      std::holds_alternative<Position>(m)) {
-    OnSetpoint(m, now_ns);
-    return;
-  }
-  if (const auto* s = std::get_if<NotifySetpointStop>(&m)) {
-    // Valid remain_valid_ms longer, then the watchdog ages it (no
-    // high-level commander here to take over); never extends it.
-    const std::int64_t stale_from =
-        now_ns + static_cast<std::int64_t>(s->remain_valid_ms) * kNsPerMs -
-        SecondsToNs(params_.hold_after_s);
-    setpoint_valid_from_ns_ = std::min(setpoint_valid_from_ns_, stale_from);
-    return;
-  }
-  // --- localization
-  if (const auto* e = std::get_if<ExtPos>(&m)) {
-    OnPosition(Eigen::Vector3d(e->x_m, e->y_m, e->z_m), now_ns);
-    return;
-  }
-  if (const auto* e = std::get_if<ExtPose>(&m)) {
-    OnPose(Eigen::Vector3d(e->x_m, e->y_m, e->z_m),
-           Eigen::Quaterniond(static_cast<double>(e->qw), static_cast<double>(e->qx),
-                              static_cast<double>(e->qy), static_cast<double>(e->qz)),
-           now_ns);
-    return;
-  }
-  if (const auto* e = std::get_if<PackedExtPos>(&m)) {
-    for (const auto& it : e->items) {
-      if (it.id != params_.radio_address_low_byte) {
-        ++counters_.packed_items_for_others;
-        continue;
-      }
-      OnPosition(Eigen::Vector3d(it.x_mm, it.y_mm, it.z_mm) / 1000.0, now_ns);
-    }
-    return;
-  }
-  if (const auto* e = std::get_if<PackedExtPose>(&m)) {
-    for (const auto& it : e->items) {
-      if (it.id != params_.radio_address_low_byte) {
-        ++counters_.packed_items_for_others;
-        continue;
-      }
-      const auto q = DecompressQuaternion(it.quat_compressed);  // x, y, z, w
-      OnPose(Eigen::Vector3d(it.x_mm, it.y_mm, it.z_mm) / 1000.0,
-             Eigen::Quaterniond(q[3], q[0], q[1], q[2]), now_ns);
-    }
-    return;
-  }
-  // --- emergency stop, supervisor
-  if (std::holds_alternative<EmergencyStop>(m)) {
-    LatchEmergencyStop();
-    return;
-  }
-  if (std::holds_alternative<EmergencyStopWatchdog>(m)) {
-    estop_watchdog_armed_ = true;
-    estop_watchdog_fed_ns_ = now_ns;
-    return;
-  }
-  if (const auto* a = std::get_if<ArmingRequest>(&m)) {
-    // The CF 2.1 auto-arms: an arm request succeeds, a disarm is refused.
-    Reply(ArmingReply{a->arm, true}, out);
-    return;
-  }
-  if (std::holds_alternative<CrashRecoveryRequest>(m)) {
-    Reply(CrashRecoveryReply{true, !(locked_ || estop_)}, out);
-    return;
-  }
-  if (std::holds_alternative<SupervisorStateRequest>(m)) {
-    Reply(SupervisorState{static_cast<std::uint16_t>(LogValue(LogVar::kSupervisorInfo, now_ns, nullptr))},
-          out);
-    return;
-  }
-  // Valid packets with nothing behind them here: hover, zdistance, manual,
-  // RPYT, the high-level commander.
-  ++counters_.ignored;
+  handler(*this, Commands::Call{p, m, now_ns, out});
 }
 
 // ------------------------------------------------------------------ log ---

@@ -275,6 +275,10 @@ class VirtualCrazyflie {
     std::int64_t next_due_ns = 0;
   };
 
+  // The uplink handlers and their table (virtual_crazyflie.cpp).
+  struct Commands;
+  friend struct Commands;
+
   void Boot(std::int64_t now_ns);
   void Execute(const crtp::Packet& p, std::int64_t now_ns, Replies* out);
   void Reply(const crtp::Message& m, Replies* out);
