@@ -2,6 +2,12 @@
 # exit codes and files end to end.
 sblimp_add_gtest(NAME tools_sweep_job_test SOURCES sweep_job_test.cpp LIBS sblimp_sweep)
 
+if(SBLIMP_WITH_DDS)
+  # sblimp-launch's summaries from the world's and the bridge's JSON files.
+  sblimp_add_gtest(NAME tools_launch_summaries_test SOURCES launch_summaries_test.cpp
+    LIBS sblimp_launch_summaries)
+endif()
+
 # sblimp-sweep end to end: bad input exits 2 and writes nothing; a good
 # sweep writes its CSV, JSON and plots.
 set(sweep_cli ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh)

@@ -45,6 +45,7 @@
 
 #include "children.h"
 #include "live_view.h"
+#include "run_summaries.h"
 #include "sblimp/config/swarm_config.h"
 #include "sblimp/dds/domain_claim.h"
 #include "sblimp/physics/swarm_check.h"
@@ -292,24 +293,18 @@ int main(int argc, char** argv) {
       record.children.push_back(child);
     }
     record.world_exit_code = sim_code;
-    std::ifstream sim_log(logs + "/sim.log");
-    std::string line;
-    bool in_summary = false;
-    while (std::getline(sim_log, line)) {
-      if (line.rfind("sblimp-sim ", 0) == 0) in_summary = true;
-      if (in_summary) std::cout << line << "\n";
-    }
+    // The world's and the bridge's own summaries, from the files they wrote.
+    if (const auto text = launch::SummaryFileText(
+            (fs::path(run_dir) / "sim_summary.json").string(), launch::SimSummaryText))
+      std::cout << *text;
     if (has_hardware) {
-      std::ifstream bridge_log(logs + "/bridge.log");
-      bool in_bridge_summary = false;
-      while (std::getline(bridge_log, line)) {
-        if (line.rfind("sblimp-bridge: ", 0) == 0 && line.find(" vehicles, ") != std::string::npos)
-          in_bridge_summary = true;
-        if (in_bridge_summary) std::cout << line << "\n";
-      }
+      if (const auto text = launch::SummaryFileText(
+              (fs::path(run_dir) / "bridge_summary.json").string(), launch::BridgeSummaryText))
+        std::cout << *text;
     }
     if (sim_code != 0) {
       std::ifstream sim_errors(logs + "/sim.log");  // its own words first (e.g. a taken domain)
+      std::string line;
       while (std::getline(sim_errors, line))
         if (line.rfind("sblimp-sim: ", 0) == 0) std::cerr << line << "\n";
       std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs

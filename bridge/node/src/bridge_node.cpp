@@ -733,7 +733,10 @@ std::string BridgeRunSummary::Json() const {
       << ", \"estimates\": " << v.estimates << ", \"batteries\": " << v.batteries
       << ", \"decode_errors\": " << v.decode_errors
       << ", \"health_warnings\": " << v.health_warnings << ", \"ack_rate\": " << v.ack_rate
-      << ", \"rtt_s\": " << v.rtt_s << "}";
+      << ", \"rtt_s\": " << v.rtt_s << ", \"warnings\": [";
+    for (std::size_t k = 0; k < v.warnings.size(); ++k)
+      o << (k ? ", " : "") << common::JsonQuoted(v.warnings[k]);
+    o << "]}";
   }
   o << "]}\n";
   return o.str();
