@@ -386,111 +386,256 @@ core::TurnDirection Direction(const std::string& d) {
   return d == "cw" ? core::TurnDirection::kNegative : core::TurnDirection::kPositive;
 }
 
+// Every option of the command line and its subcommands. CLI11 keeps
+// pointers into it: it stays where main made it.
+struct Cli {
+  Common common;
+  std::vector<double> at;
+  double yaw_deg = 0.0;
+  core::CircleSpec circle;
+  std::vector<double> center3;
+  std::string plane = "xy", direction = "ccw";
+  core::HelixSpec helix;
+  std::vector<double> center2;
+  core::FigureEightSpec eight;
+  double eight_speed = 0.0;
+  CLI::Option* speed_opt = nullptr;
+  CLI::Option* period_opt = nullptr;
+  core::WaypointsSpec way;
+  std::vector<std::vector<double>> points;
+  std::vector<double> land_at;
+  bool estop_all = false, estop_release = false;
+  std::string reason;
+  EchoOptions echo_options;
+  long echo_count = 0;
+  CLI::App* hover = nullptr;
+  CLI::App* circ = nullptr;
+  CLI::App* hel = nullptr;
+  CLI::App* fig = nullptr;
+  CLI::App* wps = nullptr;
+  CLI::App* land = nullptr;
+  CLI::App* stop = nullptr;
+  CLI::App* estop = nullptr;
+  CLI::App* echo = nullptr;
+};
+
+void AddCommonOptions(CLI::App& app, Cli& c) {
+  app.add_option("--domain", c.common.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--vehicle", c.common.vehicles, "vehicle id(s), e.g. 3 or 1,2,3")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--wait", c.common.wait_s, "latched writes: wait up to S s for readers (default 2)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", c.common.timeout_s,
+                 "wait up to S s for the agents' answers (default 2)")
+      ->check(CLI::Range(0.0, 3600.0));
+}
+
+// Options every mission subcommand has.
+void AddMissionOptions(CLI::App* sub, Common& common) {
+  sub->add_option("--mission-id", common.mission_id,
+                  "mission id (default: tenths of a second since 2025, increasing)");
+  if (std::string(sub->get_name()) != "helix")
+    sub->add_option("--duration", common.duration_s, "fly for S s (0: until replaced)")
+        ->check(CLI::NonNegativeNumber);
+}
+
+// hover, circle, helix.
+void AddShapeCommands(CLI::App& app, Cli& c) {
+  c.hover = app.add_subcommand("hover", "hold a point");
+  c.hover->add_option("--at", c.at, "x y z [m]")->expected(3)->required();
+  c.hover->add_option("--yaw-deg", c.yaw_deg, "yaw [deg]");
+  AddMissionOptions(c.hover, c.common);
+
+  c.circ = app.add_subcommand("circle", "constant-speed circle");
+  c.circ->add_option("--radius", c.circle.radius_m, "[m]")->required();
+  c.circ->add_option("--speed", c.circle.speed_mps, "[m/s]")->required();
+  c.circ->add_option("--center", c.center3, "x y z [m] (default 0 0 0)")->expected(3);
+  c.circ->add_option("--plane", c.plane, "xy (horizontal), xz or yz")
+      ->check(CLI::IsMember({"xy", "xz", "yz"}));
+  c.circ->add_option("--direction", c.direction, "ccw (e1 toward e2) or cw")
+      ->check(CLI::IsMember({"ccw", "cw"}));
+  c.circ->add_option("--yaw-deg", c.yaw_deg, "fixed yaw [deg]");
+  AddMissionOptions(c.circ, c.common);
+
+  c.hel = app.add_subcommand("helix", "horizontal circle climbing with a speed ramp");
+  c.hel->add_option("--radius", c.helix.radius_m, "[m]")->required();
+  c.hel->add_option("--center", c.center2, "x y [m] (default 0 0)")->expected(2);
+  c.hel->add_option("--z-start", c.helix.z_start_m, "[m]")->required();
+  c.hel->add_option("--z-end", c.helix.z_end_m, "[m]")->required();
+  c.hel->add_option("--speed-start", c.helix.speed_start_mps, "[m/s]")->required();
+  c.hel->add_option("--speed-end", c.helix.speed_end_mps, "[m/s]")->required();
+  c.hel->add_option("--duration", c.helix.duration_s, "[s] > 0")->required();
+  c.hel->add_option("--direction", c.direction, "ccw or cw")->check(CLI::IsMember({"ccw", "cw"}));
+  c.hel->add_option("--yaw-deg", c.yaw_deg, "fixed yaw [deg]");
+  AddMissionOptions(c.hel, c.common);
+}
+
+// figure-eight, waypoints, land, stop.
+void AddPathCommands(CLI::App& app, Cli& c) {
+  c.fig = app.add_subcommand("figure-eight", "horizontal lemniscate (half-height = radius/2)");
+  c.fig->add_option("--radius", c.eight.half_width_m, "half-width [m]")->required();
+  c.speed_opt = c.fig->add_option("--speed", c.eight_speed, "mean path speed [m/s]");
+  c.period_opt = c.fig->add_option("--period", c.eight.period_s, "one figure [s]");
+  c.speed_opt->excludes(c.period_opt);
+  c.fig->add_option("--center", c.center3, "x y z [m] (default 0 0 0)")->expected(3);
+  c.fig->add_option("--yaw-deg", c.yaw_deg, "fixed yaw [deg]");
+  AddMissionOptions(c.fig, c.common);
+
+  c.wps = app.add_subcommand("waypoints", "straight segments at a cruise speed");
+  c.wps->add_option("--point", c.points, "x y z [m], repeat in order")->expected(3)->required();
+  c.wps->add_option("--speed", c.way.cruise_speed_mps, "cruise speed [m/s]")->required();
+  c.wps->add_option("--yaw-deg", c.yaw_deg, "fixed yaw [deg]");
+  AddMissionOptions(c.wps, c.common);
+
+  c.land = app.add_subcommand("land", "descend to the floor, then motors off");
+  c.land->add_option("--at", c.land_at, "x y [m] (default: where the vehicle is, from its estimate)")
+      ->expected(2);
+  AddMissionOptions(c.land, c.common);
+
+  c.stop = app.add_subcommand("stop", "stop in place, then motors off");
+  AddMissionOptions(c.stop, c.common);
+}
+
+void AddEstopAndEcho(CLI::App& app, Cli& c) {
+  c.estop = app.add_subcommand("estop", "swarm emergency stop (partition \"swarm\")");
+  auto* all_opt = c.estop->add_flag("--all", c.estop_all, "engage: every vehicle cuts its motors");
+  auto* release_opt = c.estop->add_flag("--release", c.estop_release, "release a previous stop");
+  all_opt->excludes(release_opt);
+  c.estop->add_option("--reason", c.reason, "free text (128 chars)");
+
+  c.echo = app.add_subcommand("echo", "print samples of a topic, one JSON line each");
+  c.echo->add_option("topic", c.echo_options.topic, "one of: " + EchoTopicList())->required();
+  c.echo->add_option("--count", c.echo_count, "exit after K samples")->check(CLI::PositiveNumber);
+  c.echo->add_option("--timeout", c.echo_options.timeout_s, "exit after S s (0: never)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+int RunEcho(Cli& c) {
+  const auto it = EchoTopics().find(c.echo_options.topic);
+  if (it == EchoTopics().end())
+    throw UsageError("unknown topic '" + c.echo_options.topic + "'; one of: " + EchoTopicList());
+  if (c.common.vehicles.size() > 1) throw UsageError("echo takes at most one --vehicle");
+  if (!c.common.vehicles.empty()) c.echo_options.vehicle = c.common.vehicles.front();
+  if (c.echo_count > 0) c.echo_options.count = c.echo_count;
+  c.echo_options.domain = c.common.domain;
+  return it->second(c.echo_options);
+}
+
+int RunEstop(const Cli& c) {
+  if (!c.estop_all && !c.estop_release) throw UsageError("estop needs --all or --release");
+  if (!c.common.vehicles.empty()) throw UsageError("estop is swarm-wide: --vehicle does not apply");
+  if (c.reason.size() > 128) throw UsageError("--reason is longer than 128 characters");
+  sblimp_EmergencyStop sample{};
+  sample.engaged = c.estop_all;
+  CopyText(sample.issuer, sizeof sample.issuer, Issuer());
+  CopyText(sample.reason, sizeof sample.reason, c.reason);
+  dds::Participant participant(static_cast<dds_domainid_t>(c.common.domain));
+  Answers answers(participant);
+  std::fprintf(stderr, "sblimp-cmd: e-stop %s\n", c.estop_all ? "ENGAGED" : "released");
+  return PublishLatched<sblimp_EmergencyStop>(
+      participant, {dds::kSwarmPartition}, {&sample}, c.common, "EmergencyStop", false,
+      [&] { return AwaitEstopAnswers(answers, sample, c.common); });
+}
+
+// The trajectory of the parsed shape subcommand (hover .. waypoints), or
+// nullopt when the subcommand is not one of them.
+std::optional<core::TrajectorySpec> ParsedTrajectory(Cli& c) {
+  if (c.hover->parsed()) {
+    core::HoverSpec s;
+    s.p_W_m = Eigen::Vector3d(c.at[0], c.at[1], c.at[2]);
+    s.yaw_rad = c.yaw_deg * kDegToRad;
+    return core::TrajectorySpec(s);
+  }
+  if (c.circ->parsed()) {
+    if (!c.center3.empty())
+      c.circle.center_W_m = Eigen::Vector3d(c.center3[0], c.center3[1], c.center3[2]);
+    c.circle.plane = c.plane == "xz"   ? core::CirclePlane::kXZ
+                     : c.plane == "yz" ? core::CirclePlane::kYZ
+                                       : core::CirclePlane::kXY;
+    c.circle.direction = Direction(c.direction);
+    c.circle.yaw = FixedYaw(c.yaw_deg);
+    return core::TrajectorySpec(c.circle);
+  }
+  if (c.hel->parsed()) {
+    if (!c.center2.empty()) c.helix.center_xy_W_m = Eigen::Vector2d(c.center2[0], c.center2[1]);
+    c.helix.direction = Direction(c.direction);
+    c.helix.yaw = FixedYaw(c.yaw_deg);
+    return core::TrajectorySpec(c.helix);
+  }
+  if (c.fig->parsed()) {
+    if (c.speed_opt->count() == 0 && c.period_opt->count() == 0)
+      throw UsageError("figure-eight needs --speed or --period");
+    if (!c.center3.empty())
+      c.eight.center_W_m = Eigen::Vector3d(c.center3[0], c.center3[1], c.center3[2]);
+    c.eight.half_height_m = 0.5 * c.eight.half_width_m;
+    if (c.speed_opt->count() > 0) {
+      if (!(c.eight_speed > 0.0)) throw UsageError("--speed must be > 0");
+      c.eight.period_s =
+          sblimp::agents::FigureEightPerimeter_m(c.eight.half_width_m, c.eight.half_height_m) /
+          c.eight_speed;
+    }
+    c.eight.yaw = FixedYaw(c.yaw_deg);
+    return core::TrajectorySpec(c.eight);
+  }
+  if (c.wps->parsed()) {
+    for (const auto& p : c.points) c.way.points_W_m.emplace_back(p[0], p[1], p[2]);
+    c.way.yaw = FixedYaw(c.yaw_deg);
+    return core::TrajectorySpec(c.way);
+  }
+  return std::nullopt;
+}
+
+int RunLand(const Cli& c) {
+  const Common& common = c.common;
+  if (common.vehicles.empty()) throw UsageError("--vehicle is required for a mission");
+  std::map<std::uint16_t, std::pair<double, double>> xy;
+  if (c.land_at.empty()) {
+    dds::Participant participant(static_cast<dds_domainid_t>(common.domain));
+    xy = CurrentXY(participant, common.vehicles, common.wait_s);
+    for (std::uint16_t v : common.vehicles)
+      if (xy.count(v) == 0) {
+        std::fprintf(stderr,
+                     "sblimp-cmd: no StateEstimate from vehicle %u within %.1f s; pass "
+                     "--at X Y\n",
+                     static_cast<unsigned>(v), common.wait_s);
+        return kExitRuntime;
+      }
+  }
+  return SendMissions(common, [&](std::uint16_t v) {
+    const auto p = c.land_at.empty() ? xy.at(v) : std::make_pair(c.land_at[0], c.land_at[1]);
+    return MissionOrder{0, 0, sblimp::agents::LandAction{p.first, p.second}, 0.0};
+  });
+}
+
+int RunParsed(Cli& c) {
+  if (c.echo->parsed()) return RunEcho(c);
+  if (c.estop->parsed()) return RunEstop(c);
+  if (const auto trajectory = ParsedTrajectory(c)) {
+    return SendMissions(c.common, [&](std::uint16_t) {
+      return MissionOrder{0, 0, *trajectory, 0.0};
+    });
+  }
+  if (c.land->parsed()) return RunLand(c);
+  if (c.stop->parsed()) {
+    return SendMissions(c.common, [&](std::uint16_t) {
+      return MissionOrder{0, 0, sblimp::agents::StopAction{}, 0.0};
+    });
+  }
+  return kExitUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sblimp-cmd: send missions and the swarm e-stop, echo any sblimp topic"};
   app.require_subcommand(1);
   app.fallthrough();
-  Common common;
-  app.add_option("--domain", common.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 232));
-  app.add_option("--vehicle", common.vehicles, "vehicle id(s), e.g. 3 or 1,2,3")
-      ->delimiter(',')
-      ->check(CLI::Range(0, 65535));
-  app.add_option("--wait", common.wait_s, "latched writes: wait up to S s for readers (default 2)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--timeout", common.timeout_s,
-                 "wait up to S s for the agents' answers (default 2)")
-      ->check(CLI::Range(0.0, 3600.0));
-
-  // Mission subcommands and their options.
-  auto mission_options = [&](CLI::App* sub) {
-    sub->add_option("--mission-id", common.mission_id,
-                    "mission id (default: tenths of a second since 2025, increasing)");
-    if (std::string(sub->get_name()) != "helix")
-      sub->add_option("--duration", common.duration_s, "fly for S s (0: until replaced)")
-          ->check(CLI::NonNegativeNumber);
-  };
-
-  std::vector<double> at;
-  double yaw_deg = 0.0;
-  auto* hover = app.add_subcommand("hover", "hold a point");
-  hover->add_option("--at", at, "x y z [m]")->expected(3)->required();
-  hover->add_option("--yaw-deg", yaw_deg, "yaw [deg]");
-  mission_options(hover);
-
-  core::CircleSpec circle;
-  std::vector<double> center3;
-  std::string plane = "xy", direction = "ccw";
-  auto* circ = app.add_subcommand("circle", "constant-speed circle");
-  circ->add_option("--radius", circle.radius_m, "[m]")->required();
-  circ->add_option("--speed", circle.speed_mps, "[m/s]")->required();
-  circ->add_option("--center", center3, "x y z [m] (default 0 0 0)")->expected(3);
-  circ->add_option("--plane", plane, "xy (horizontal), xz or yz")
-      ->check(CLI::IsMember({"xy", "xz", "yz"}));
-  circ->add_option("--direction", direction, "ccw (e1 toward e2) or cw")
-      ->check(CLI::IsMember({"ccw", "cw"}));
-  circ->add_option("--yaw-deg", yaw_deg, "fixed yaw [deg]");
-  mission_options(circ);
-
-  core::HelixSpec helix;
-  std::vector<double> center2;
-  auto* hel = app.add_subcommand("helix", "horizontal circle climbing with a speed ramp");
-  hel->add_option("--radius", helix.radius_m, "[m]")->required();
-  hel->add_option("--center", center2, "x y [m] (default 0 0)")->expected(2);
-  hel->add_option("--z-start", helix.z_start_m, "[m]")->required();
-  hel->add_option("--z-end", helix.z_end_m, "[m]")->required();
-  hel->add_option("--speed-start", helix.speed_start_mps, "[m/s]")->required();
-  hel->add_option("--speed-end", helix.speed_end_mps, "[m/s]")->required();
-  hel->add_option("--duration", helix.duration_s, "[s] > 0")->required();
-  hel->add_option("--direction", direction, "ccw or cw")->check(CLI::IsMember({"ccw", "cw"}));
-  hel->add_option("--yaw-deg", yaw_deg, "fixed yaw [deg]");
-  mission_options(hel);
-
-  core::FigureEightSpec eight;
-  double eight_speed = 0.0;
-  auto* fig = app.add_subcommand("figure-eight", "horizontal lemniscate (half-height = radius/2)");
-  fig->add_option("--radius", eight.half_width_m, "half-width [m]")->required();
-  auto* speed_opt = fig->add_option("--speed", eight_speed, "mean path speed [m/s]");
-  auto* period_opt = fig->add_option("--period", eight.period_s, "one figure [s]");
-  speed_opt->excludes(period_opt);
-  fig->add_option("--center", center3, "x y z [m] (default 0 0 0)")->expected(3);
-  fig->add_option("--yaw-deg", yaw_deg, "fixed yaw [deg]");
-  mission_options(fig);
-
-  core::WaypointsSpec way;
-  std::vector<std::vector<double>> points;
-  auto* wps = app.add_subcommand("waypoints", "straight segments at a cruise speed");
-  wps->add_option("--point", points, "x y z [m], repeat in order")->expected(3)->required();
-  wps->add_option("--speed", way.cruise_speed_mps, "cruise speed [m/s]")->required();
-  wps->add_option("--yaw-deg", yaw_deg, "fixed yaw [deg]");
-  mission_options(wps);
-
-  std::vector<double> land_at;
-  auto* land = app.add_subcommand("land", "descend to the floor, then motors off");
-  land->add_option("--at", land_at, "x y [m] (default: where the vehicle is, from its estimate)")
-      ->expected(2);
-  mission_options(land);
-
-  auto* stop = app.add_subcommand("stop", "stop in place, then motors off");
-  mission_options(stop);
-
-  bool estop_all = false, estop_release = false;
-  std::string reason;
-  auto* estop = app.add_subcommand("estop", "swarm emergency stop (partition \"swarm\")");
-  auto* all_opt = estop->add_flag("--all", estop_all, "engage: every vehicle cuts its motors");
-  auto* release_opt = estop->add_flag("--release", estop_release, "release a previous stop");
-  all_opt->excludes(release_opt);
-  estop->add_option("--reason", reason, "free text (128 chars)");
-
-  EchoOptions echo_options;
-  long echo_count = 0;
-  auto* echo = app.add_subcommand("echo", "print samples of a topic, one JSON line each");
-  echo->add_option("topic", echo_options.topic, "one of: " + EchoTopicList())->required();
-  echo->add_option("--count", echo_count, "exit after K samples")->check(CLI::PositiveNumber);
-  echo->add_option("--timeout", echo_options.timeout_s, "exit after S s (0: never)")
-      ->check(CLI::NonNegativeNumber);
-
+  Cli cli;
+  AddCommonOptions(app, cli);
+  AddShapeCommands(app, cli);
+  AddPathCommands(app, cli);
+  AddEstopAndEcho(app, cli);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -505,107 +650,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &action, nullptr);
 
   try {
-    if (echo->parsed()) {
-      const auto it = EchoTopics().find(echo_options.topic);
-      if (it == EchoTopics().end())
-        throw UsageError("unknown topic '" + echo_options.topic + "'; one of: " + EchoTopicList());
-      if (common.vehicles.size() > 1) throw UsageError("echo takes at most one --vehicle");
-      if (!common.vehicles.empty()) echo_options.vehicle = common.vehicles.front();
-      if (echo_count > 0) echo_options.count = echo_count;
-      echo_options.domain = common.domain;
-      return it->second(echo_options);
-    }
-    if (estop->parsed()) {
-      if (!estop_all && !estop_release) throw UsageError("estop needs --all or --release");
-      if (!common.vehicles.empty())
-        throw UsageError("estop is swarm-wide: --vehicle does not apply");
-      if (reason.size() > 128) throw UsageError("--reason is longer than 128 characters");
-      sblimp_EmergencyStop sample{};
-      sample.engaged = estop_all;
-      CopyText(sample.issuer, sizeof sample.issuer, Issuer());
-      CopyText(sample.reason, sizeof sample.reason, reason);
-      dds::Participant participant(static_cast<dds_domainid_t>(common.domain));
-      Answers answers(participant);
-      std::fprintf(stderr, "sblimp-cmd: e-stop %s\n", estop_all ? "ENGAGED" : "released");
-      return PublishLatched<sblimp_EmergencyStop>(
-          participant, {dds::kSwarmPartition}, {&sample}, common, "EmergencyStop", false,
-          [&] { return AwaitEstopAnswers(answers, sample, common); });
-    }
-    if (hover->parsed()) {
-      return SendMissions(common, [&](std::uint16_t) {
-        core::HoverSpec s;
-        s.p_W_m = Eigen::Vector3d(at[0], at[1], at[2]);
-        s.yaw_rad = yaw_deg * kDegToRad;
-        return MissionOrder{0, 0, core::TrajectorySpec(s), 0.0};
-      });
-    }
-    if (circ->parsed()) {
-      if (!center3.empty()) circle.center_W_m = Eigen::Vector3d(center3[0], center3[1], center3[2]);
-      circle.plane = plane == "xz"   ? core::CirclePlane::kXZ
-                     : plane == "yz" ? core::CirclePlane::kYZ
-                                     : core::CirclePlane::kXY;
-      circle.direction = Direction(direction);
-      circle.yaw = FixedYaw(yaw_deg);
-      return SendMissions(common, [&](std::uint16_t) {
-        return MissionOrder{0, 0, core::TrajectorySpec(circle), 0.0};
-      });
-    }
-    if (hel->parsed()) {
-      if (!center2.empty()) helix.center_xy_W_m = Eigen::Vector2d(center2[0], center2[1]);
-      helix.direction = Direction(direction);
-      helix.yaw = FixedYaw(yaw_deg);
-      return SendMissions(common, [&](std::uint16_t) {
-        return MissionOrder{0, 0, core::TrajectorySpec(helix), 0.0};
-      });
-    }
-    if (fig->parsed()) {
-      if (speed_opt->count() == 0 && period_opt->count() == 0)
-        throw UsageError("figure-eight needs --speed or --period");
-      if (!center3.empty()) eight.center_W_m = Eigen::Vector3d(center3[0], center3[1], center3[2]);
-      eight.half_height_m = 0.5 * eight.half_width_m;
-      if (speed_opt->count() > 0) {
-        if (!(eight_speed > 0.0)) throw UsageError("--speed must be > 0");
-        eight.period_s =
-            sblimp::agents::FigureEightPerimeter_m(eight.half_width_m, eight.half_height_m) /
-            eight_speed;
-      }
-      eight.yaw = FixedYaw(yaw_deg);
-      return SendMissions(common, [&](std::uint16_t) {
-        return MissionOrder{0, 0, core::TrajectorySpec(eight), 0.0};
-      });
-    }
-    if (wps->parsed()) {
-      for (const auto& p : points) way.points_W_m.emplace_back(p[0], p[1], p[2]);
-      way.yaw = FixedYaw(yaw_deg);
-      return SendMissions(common, [&](std::uint16_t) {
-        return MissionOrder{0, 0, core::TrajectorySpec(way), 0.0};
-      });
-    }
-    if (land->parsed()) {
-      if (common.vehicles.empty()) throw UsageError("--vehicle is required for a mission");
-      std::map<std::uint16_t, std::pair<double, double>> xy;
-      if (land_at.empty()) {
-        dds::Participant participant(static_cast<dds_domainid_t>(common.domain));
-        xy = CurrentXY(participant, common.vehicles, common.wait_s);
-        for (std::uint16_t v : common.vehicles)
-          if (xy.count(v) == 0) {
-            std::fprintf(stderr,
-                         "sblimp-cmd: no StateEstimate from vehicle %u within %.1f s; pass "
-                         "--at X Y\n",
-                         static_cast<unsigned>(v), common.wait_s);
-            return kExitRuntime;
-          }
-      }
-      return SendMissions(common, [&](std::uint16_t v) {
-        const auto p = land_at.empty() ? xy.at(v) : std::make_pair(land_at[0], land_at[1]);
-        return MissionOrder{0, 0, sblimp::agents::LandAction{p.first, p.second}, 0.0};
-      });
-    }
-    if (stop->parsed()) {
-      return SendMissions(common, [&](std::uint16_t) {
-        return MissionOrder{0, 0, sblimp::agents::StopAction{}, 0.0};
-      });
-    }
+    return RunParsed(cli);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "sblimp-cmd: %s\n", e.what());
     return kExitUsage;
@@ -613,5 +658,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sblimp-cmd: %s\n", e.what());
     return kExitRuntime;
   }
-  return kExitUsage;
 }
