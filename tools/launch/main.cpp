@@ -119,32 +119,192 @@ int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
   return report_code == 0 && own_reasons.empty() ? 0 : 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace sblimp;
-  CLI::App app{"sblimp-launch: the world, an agent per blimp and the recorder, from one swarm file"};
+// The command line.
+struct LaunchArgs {
   std::string swarm_path, run_dir, mode = "lockstep";
   bool headless = false;
   double duration_s = 60;
   long long seed = -1;
-  int domain = dds::DefaultDomain();
-  app.add_option("swarm", swarm_path, "swarm file (it names its world)")->required()
+  int domain = sblimp::dds::DefaultDomain();
+};
+
+// Parses argv into *a; an exit code when the launcher should end here
+// (--help: 0, bad arguments: 2).
+std::optional<int> ParseArgs(int argc, char** argv, LaunchArgs* a) {
+  CLI::App app{"sblimp-launch: the world, an agent per blimp and the recorder, from one swarm file"};
+  app.add_option("swarm", a->swarm_path, "swarm file (it names its world)")->required()
       ->check(CLI::ExistingFile);
-  app.add_flag("--headless", headless, "no live view: progress lines only (CI)");
-  app.add_option("--duration", duration_s, "sim seconds to fly")->check(CLI::Range(0.1, 1e6));
-  app.add_option("--mode", mode, "lockstep (deterministic) or realtime")
+  app.add_flag("--headless", a->headless, "no live view: progress lines only (CI)");
+  app.add_option("--duration", a->duration_s, "sim seconds to fly")->check(CLI::Range(0.1, 1e6));
+  app.add_option("--mode", a->mode, "lockstep (deterministic) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--seed", seed, "seed of every random stream (default: the world file's)")
+  app.add_option("--seed", a->seed, "seed of every random stream (default: the world file's)")
       ->check(CLI::Range(0LL, 9007199254740992LL));
-  app.add_option("--out", run_dir, "run folder (default runs/SWARM-DATE-TIME)");
-  app.add_option("--domain", domain, "DDS domain id (default $SBLIMP_DOMAIN or 0)")
+  app.add_option("--out", a->run_dir, "run folder (default runs/SWARM-DATE-TIME)");
+  app.add_option("--domain", a->domain, "DDS domain id (default $SBLIMP_DOMAIN or 0)")
       ->check(CLI::Range(0, 232));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  return std::nullopt;
+}
+
+// A fresh run folder holding the configs the run uses; false (and said)
+// when it cannot be made.
+bool PrepareRunDir(const std::string& run_dir, const std::string& swarm_path,
+                   const std::string& world_path) {
+  std::error_code ec;
+  // A run folder used before: what the last run wrote must not pass for
+  // this one's (a world that fails to write its summary, logs appended to).
+  for (const char* stale : {"logs", "sim_summary.json", "bridge_summary.json", "summary.json",
+                            "launch.json", "plots"})
+    fs::remove_all(fs::path(run_dir) / stale, ec);
+  fs::create_directories(fs::path(run_dir) / "logs", ec);
+  if (ec) {
+    std::cerr << "sblimp-launch: cannot create " << run_dir << ": " << ec.message() << "\n";
+    return false;
+  }
+  fs::copy_file(swarm_path, fs::path(run_dir) / "swarm.yaml", fs::copy_options::overwrite_existing, ec);
+  fs::copy_file(world_path, fs::path(run_dir) / "world.yaml", fs::copy_options::overwrite_existing,
+                ec);
+  return true;
+}
+
+// Who ended during the run (the verdict needs it), and the lines that say so.
+struct EndWatch {
+  std::map<std::string, int> ended_early;  // name -> exit code, during the run
+  bool run_over = false;                   // the world has ended: ends are expected
+
+  void operator()(const sblimp::launch::ChildState& c, bool restarting) {
+    if (!run_over && !restarting && c.spec.name != "sim") ended_early[c.spec.name] = c.exit_code;
+    if (c.exit_code == 0 && (run_over || c.spec.name == "sim")) return;
+    std::cerr << "sblimp-launch: " << c.spec.name << " ended with code " << c.exit_code
+              << (restarting ? ", restarting" : run_over ? "" : ", during the run")
+              << " (log: " << c.spec.log_path << ")\n";
+  }
+};
+
+// Starts the recorder, the agents and (with hardware) the bridge, then the
+// world; returns the world's index in children.
+std::size_t StartChildren(const LaunchArgs& a, const sblimp::config::SwarmConfig& swarm,
+                          bool has_hardware, sblimp::launch::Children& children) {
+  const std::string domain_text = std::to_string(a.domain);
+  const std::string logs = (fs::path(a.run_dir) / "logs").string();
+  const std::string recording = (fs::path(a.run_dir) / "recording.sqlite").string();
+  std::vector<std::string> record_argv = {Binary(SBLIMP_RECORD_EXE), "--out", recording,
+                                          "--force", "--domain", domain_text, "--mode", a.mode};
+  const std::size_t recorder = children.Start(
+      {"record", record_argv, logs + "/record.log", swarm.recorder_restart_on_failure, 3});
+  record_argv[3] = "--append";  // a restart goes on with the file
+  children.SetRestart(recorder, record_argv, true);
+  for (const sblimp::config::VehicleEntry& v : swarm.vehicles) {
+    const std::string id = std::to_string(v.id);
+    children.Start({"agent-" + id,
+                    {Binary(SBLIMP_AGENT_EXE), "--vehicle", id, "--swarm", a.swarm_path, "--domain",
+                     domain_text, "--mode", a.mode},
+                    logs + "/agent-" + id + ".log", v.restart_on_failure, 3});
+  }
+  std::vector<std::string> sim_argv = {Binary(SBLIMP_SIM_EXE), "--swarm", a.swarm_path,
+                                       "--duration", std::to_string(a.duration_s), "--domain",
+                                       domain_text, "--mode", a.mode, "--summary",
+                                       (fs::path(a.run_dir) / "sim_summary.json").string(),
+                                       "--ready-timeout", "30", "--await-recorder"};
+  if (a.seed >= 0) {
+    sim_argv.push_back("--seed");
+    sim_argv.push_back(std::to_string(a.seed));
+  }
+  if (has_hardware)
+    children.Start({"bridge",
+                    {Binary(SBLIMP_BRIDGE_EXE), "--swarm", a.swarm_path, "--domain", domain_text,
+                     "--summary", (fs::path(a.run_dir) / "bridge_summary.json").string()},
+                    logs + "/bridge.log", false, 0});
+  // The recorder and agents first: the world starts ticking once every
+  // agent is ready, and the recorder has joined by then.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return children.Start({"sim", sim_argv, logs + "/sim.log", false, 0});
+}
+
+// Until the world ends (Ctrl-C: the world first, it writes its summary),
+// with the live view or progress lines; then stops every child. Returns
+// the world's exit code.
+int Supervise(const LaunchArgs& a, const sblimp::config::SwarmConfig& swarm, std::size_t sim,
+               sblimp::launch::Children& children, EndWatch& on_end) {
+  using namespace sblimp;
+  dds::Participant participant(static_cast<dds_domainid_t>(a.domain));
+  launch::LiveView view(participant,
+                        a.mode == "lockstep" ? dds::RunMode::kLockstep : dds::RunMode::kRealtime,
+                        swarm.geofence_min_W_m, swarm.geofence_max_W_m);
+  const bool show = !a.headless && ::isatty(STDOUT_FILENO);
+  auto next_draw = std::chrono::steady_clock::now();
+  bool stopping = false;
+  auto watch = [&on_end](const launch::ChildState& c, bool restarting) { on_end(c, restarting); };
+  while (children.Running(sim)) {
+    if (g_stop.load() && !stopping) {
+      std::cerr << "\nsblimp-launch: stopping\n";
+      children.Terminate(sim);  // the world first: it writes its summary
+      stopping = true;
+    }
+    children.Poll(watch);
+    view.Update();
+    if (std::chrono::steady_clock::now() >= next_draw) {
+      if (show) std::cout << view.Screen() << std::flush;
+      else std::cerr << view.ProgressLine() << "\n";
+      next_draw += show ? std::chrono::milliseconds(500) : std::chrono::seconds(5);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  children.Poll(watch);
+  on_end.run_over = true;
+  const int sim_code = children.children()[sim].exit_code;
+  children.Stop(std::chrono::milliseconds(5000), watch);
+  return sim_code;
+}
+
+void RecordChildren(const sblimp::launch::Children& children, const EndWatch& ended,
+                    sblimp::report::LaunchRecord* record) {
+  for (const sblimp::launch::ChildState& c : children.children()) {
+    sblimp::report::LaunchRecord::Child child;
+    child.name = c.spec.name;
+    child.restarts = c.restarts;
+    const auto it = ended.ended_early.find(c.spec.name);
+    child.ended_early = it != ended.ended_early.end();
+    child.exit_code = child.ended_early ? it->second : c.exit_code;
+    record->children.push_back(child);
+  }
+}
+
+// The world's and the bridge's own summaries, from the files they wrote;
+// when the world failed, its own error lines (its words, not a summary).
+void PrintRunEnd(const std::string& run_dir, bool has_hardware, int sim_code) {
+  if (const auto text = sblimp::launch::SummaryFileText(
+          (fs::path(run_dir) / "sim_summary.json").string(), sblimp::launch::SimSummaryText))
+    std::cout << *text;
+  if (has_hardware) {
+    if (const auto text = sblimp::launch::SummaryFileText(
+            (fs::path(run_dir) / "bridge_summary.json").string(), sblimp::launch::BridgeSummaryText))
+      std::cout << *text;
+  }
+  if (sim_code != 0) {
+    const std::string logs = (fs::path(run_dir) / "logs").string();
+    std::ifstream sim_errors(logs + "/sim.log");  // its own words first (e.g. a taken domain)
+    std::string line;
+    while (std::getline(sim_errors, line))
+      if (line.rfind("sblimp-sim: ", 0) == 0) std::cerr << line << "\n";
+    std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs
+              << "/sim.log)\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sblimp;
+  LaunchArgs args;
+  if (const auto done = ParseArgs(argc, argv, &args)) return *done;
+  const std::string& swarm_path = args.swarm_path;
+  const std::string& mode = args.mode;
 
   config::SwarmConfig swarm;
   physics::WorldConfig world;
@@ -170,24 +330,11 @@ int main(int argc, char** argv) {
   if (has_real)
     std::cerr << "sblimp-launch: real vehicles need their poses from sblimp-mocap run, "
                  "started separately on the motion-capture network\n";
-  if (run_dir.empty()) run_dir = DefaultRunDir(swarm_path);
-  std::error_code ec;
-  // A run folder used before: what the last run wrote must not pass for
-  // this one's (a world that fails to write its summary, logs appended to).
-  for (const char* stale : {"logs", "sim_summary.json", "bridge_summary.json", "summary.json",
-                            "launch.json", "plots"})
-    fs::remove_all(fs::path(run_dir) / stale, ec);
-  fs::create_directories(fs::path(run_dir) / "logs", ec);
-  if (ec) {
-    std::cerr << "sblimp-launch: cannot create " << run_dir << ": " << ec.message() << "\n";
-    return 2;
-  }
-  fs::copy_file(swarm_path, fs::path(run_dir) / "swarm.yaml", fs::copy_options::overwrite_existing, ec);
-  fs::copy_file(swarm.world_path, fs::path(run_dir) / "world.yaml",
-                fs::copy_options::overwrite_existing, ec);
+  if (args.run_dir.empty()) args.run_dir = DefaultRunDir(swarm_path);
+  const std::string& run_dir = args.run_dir;
+  if (!PrepareRunDir(run_dir, swarm_path, swarm.world_path)) return 2;
   // Tests and the default launch stay on loopback (no multicast needed).
   setenv("CYCLONEDDS_URI", "file://" SBLIMP_LOOPBACK_XML, 0);
-  const std::string domain_text = std::to_string(domain);
   const std::string logs = (fs::path(run_dir) / "logs").string();
 
   std::signal(SIGINT, OnSignal);
@@ -196,14 +343,14 @@ int main(int argc, char** argv) {
   std::optional<dds::Participant> claim_participant;
   std::optional<dds::DomainClaim> claim;
   try {
-    claim_participant.emplace(static_cast<dds_domainid_t>(domain));
+    claim_participant.emplace(static_cast<dds_domainid_t>(args.domain));
     claim.emplace(*claim_participant, dds::RunClaim::New("sblimp-launch"));
   } catch (const dds::Error& e) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
     return 1;
   }
   if (const auto holder = claim->WaitForWinner(dds::kClaimWindow, &g_stop)) {
-    std::cerr << "sblimp-launch: " << dds::DomainTakenMessage(domain, *holder) << "\n";
+    std::cerr << "sblimp-launch: " << dds::DomainTakenMessage(args.domain, *holder) << "\n";
     return 2;
   }
   setenv(dds::kRunClaimEnv, claim->claim().Text().c_str(), 1);
@@ -213,103 +360,14 @@ int main(int argc, char** argv) {
   record.missed_ticks_max = swarm.verdict.missed_ticks_max;
   record.lost_samples_max = swarm.verdict.lost_samples_max;
   record.recorder_restarts_max = swarm.verdict.recorder_restarts_max;
-  std::map<std::string, int> ended_early;  // name -> exit code, during the run
-  bool run_over = false;                   // the world has ended: ends are expected
-  auto on_end = [&](const launch::ChildState& c, bool restarting) {
-    if (!run_over && !restarting && c.spec.name != "sim") ended_early[c.spec.name] = c.exit_code;
-    if (c.exit_code == 0 && (run_over || c.spec.name == "sim")) return;
-    std::cerr << "sblimp-launch: " << c.spec.name << " ended with code " << c.exit_code
-              << (restarting ? ", restarting" : run_over ? "" : ", during the run")
-              << " (log: " << c.spec.log_path << ")\n";
-  };
-  const std::string recording = (fs::path(run_dir) / "recording.sqlite").string();
+  EndWatch on_end;
   int sim_code = 0;
   try {
-    std::vector<std::string> record_argv = {Binary(SBLIMP_RECORD_EXE), "--out", recording,
-                                            "--force", "--domain", domain_text, "--mode", mode};
-    const std::size_t recorder = children.Start(
-        {"record", record_argv, logs + "/record.log", swarm.recorder_restart_on_failure, 3});
-    record_argv[3] = "--append";  // a restart goes on with the file
-    children.SetRestart(recorder, record_argv, true);
-    for (const config::VehicleEntry& v : swarm.vehicles) {
-      const std::string id = std::to_string(v.id);
-      children.Start({"agent-" + id,
-                      {Binary(SBLIMP_AGENT_EXE), "--vehicle", id, "--swarm", swarm_path, "--domain",
-                       domain_text, "--mode", mode},
-                      logs + "/agent-" + id + ".log", v.restart_on_failure, 3});
-    }
-    std::vector<std::string> sim_argv = {Binary(SBLIMP_SIM_EXE), "--swarm", swarm_path,
-                                         "--duration", std::to_string(duration_s), "--domain",
-                                         domain_text, "--mode", mode, "--summary",
-                                         (fs::path(run_dir) / "sim_summary.json").string(),
-                                         "--ready-timeout", "30", "--await-recorder"};
-    if (seed >= 0) {
-      sim_argv.push_back("--seed");
-      sim_argv.push_back(std::to_string(seed));
-    }
-    if (has_hardware)
-      children.Start({"bridge",
-                      {Binary(SBLIMP_BRIDGE_EXE), "--swarm", swarm_path, "--domain", domain_text,
-                       "--summary", (fs::path(run_dir) / "bridge_summary.json").string()},
-                      logs + "/bridge.log", false, 0});
-    // The recorder and agents first: the world starts ticking once every
-    // agent is ready, and the recorder has joined by then.
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    const std::size_t sim = children.Start({"sim", sim_argv, logs + "/sim.log", false, 0});
-
-    dds::Participant participant(static_cast<dds_domainid_t>(domain));
-    launch::LiveView view(participant,
-                          mode == "lockstep" ? dds::RunMode::kLockstep : dds::RunMode::kRealtime,
-                          swarm.geofence_min_W_m, swarm.geofence_max_W_m);
-    const bool show = !headless && ::isatty(STDOUT_FILENO);
-    auto next_draw = std::chrono::steady_clock::now();
-    bool stopping = false;
-    while (children.Running(sim)) {
-      if (g_stop.load() && !stopping) {
-        std::cerr << "\nsblimp-launch: stopping\n";
-        children.Terminate(sim);  // the world first: it writes its summary
-        stopping = true;
-      }
-      children.Poll(on_end);
-      view.Update();
-      if (std::chrono::steady_clock::now() >= next_draw) {
-        if (show) std::cout << view.Screen() << std::flush;
-        else std::cerr << view.ProgressLine() << "\n";
-        next_draw += show ? std::chrono::milliseconds(500) : std::chrono::seconds(5);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    children.Poll(on_end);
-    run_over = true;
-    sim_code = children.children()[sim].exit_code;
-    children.Stop(std::chrono::milliseconds(5000), on_end);
-    for (const launch::ChildState& c : children.children()) {
-      report::LaunchRecord::Child child;
-      child.name = c.spec.name;
-      child.restarts = c.restarts;
-      const auto it = ended_early.find(c.spec.name);
-      child.ended_early = it != ended_early.end();
-      child.exit_code = child.ended_early ? it->second : c.exit_code;
-      record.children.push_back(child);
-    }
+    const std::size_t sim = StartChildren(args, swarm, has_hardware, children);
+    sim_code = Supervise(args, swarm, sim, children, on_end);
+    RecordChildren(children, on_end, &record);
     record.world_exit_code = sim_code;
-    // The world's and the bridge's own summaries, from the files they wrote.
-    if (const auto text = launch::SummaryFileText(
-            (fs::path(run_dir) / "sim_summary.json").string(), launch::SimSummaryText))
-      std::cout << *text;
-    if (has_hardware) {
-      if (const auto text = launch::SummaryFileText(
-              (fs::path(run_dir) / "bridge_summary.json").string(), launch::BridgeSummaryText))
-        std::cout << *text;
-    }
-    if (sim_code != 0) {
-      std::ifstream sim_errors(logs + "/sim.log");  // its own words first (e.g. a taken domain)
-      std::string line;
-      while (std::getline(sim_errors, line))
-        if (line.rfind("sblimp-sim: ", 0) == 0) std::cerr << line << "\n";
-      std::cerr << "sblimp-launch: the world ended with code " << sim_code << " (see " << logs
-                << "/sim.log)\n";
-    }
+    PrintRunEnd(run_dir, has_hardware, sim_code);
   } catch (const std::exception& e) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
     std::cout << "verdict: FAILED: sblimp-launch: " << e.what() << "\n";
