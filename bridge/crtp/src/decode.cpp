@@ -489,79 +489,60 @@ Result<Message> DecodeBlock(const Packet& p, const char* short_reason, const cha
   return Message{m};
 }
 
-Result<Message> DecodeLog(const Packet& p, Direction dir) {
+// Log port, to the Crazyflie: TOC requests (channel 0), block control (1).
+Result<Message> DecodeLogUplink(const Packet& p) {
   const std::uint8_t ch = p.channel();
-  if (ch == 3) return Err(ErrorCode::kUnknownChannel, "log: channel 3 not used");
   Reader r(p, 1);
-  if (dir == Direction::kToCrazyflie) {
-    if (ch == 2)
-      return Err(ErrorCode::kUnknownChannel, "log: data channel 2 only travels from the Crazyflie");
-    if (p.empty()) return Err(ErrorCode::kTooShort, "log: no command byte");
-    const std::uint8_t cmd = p[0];
-    if (ch == 0) {
-      if (cmd == 3) {
-        SBLIMP_CRTP_SIZE(p, 1, "log_toc_info");
-        return Message{LogTocInfoRequest{}};
-      }
-      if (cmd == 2) {
-        SBLIMP_CRTP_SIZE(p, 3, "log_toc_item");
-        return Message{LogTocItemRequest{r.u16()}};
-      }
-      return Err(ErrorCode::kUnknownType,
-                 "log toc: unknown command (V1 commands 0 and 1 not decoded)");
-    }
-    switch (cmd) {
-      case 2:
-        SBLIMP_CRTP_SIZE(p, 2, "log_delete_block");
-        return Message{LogDeleteBlock{r.u8()}};
-      case 3: {
-        SBLIMP_CRTP_SIZE(p, 3, "log_start_block");
-        LogStartBlock m;
-        m.block_id = r.u8();
-        m.period_10ms = r.u8();
-        return Message{m};
-      }
-      case 4:
-        SBLIMP_CRTP_SIZE(p, 2, "log_stop_block");
-        return Message{LogStopBlock{r.u8()}};
-      case 5:
-        SBLIMP_CRTP_SIZE(p, 1, "log_reset");
-        return Message{LogReset{}};
-      case 6:
-        return DecodeBlock<LogCreateBlock>(
-            p, "log_create_block: no block id", "log_create_block: entries are not 3 bytes each",
-            "log_create_block: entry type's low nibble is not a log type");
-      case 7:
-        return DecodeBlock<LogAppendBlock>(
-            p, "log_append_block: no block id", "log_append_block: entries are not 3 bytes each",
-            "log_append_block: entry type's low nibble is not a log type");
-      default:
-        return Err(ErrorCode::kUnknownType,
-                   "log control: unknown command (V1 0/1 and start V2 8 not decoded)");
-    }
-  }
-  // From the Crazyflie.
-  if (ch == 2) {
-    if (p.size() < 4) return Err(ErrorCode::kTooShort, "log_data: no block id and timestamp");
-    Reader d(p);
-    LogData m;
-    m.block_id = d.u8();
-    m.timestamp_ms = d.u24();
-    for (std::size_t i = 4; i < p.size(); ++i) (void)m.values.push_back(p[i]);
-    return Message{m};
-  }
+  if (ch == 2)
+    return Err(ErrorCode::kUnknownChannel, "log: data channel 2 only travels from the Crazyflie");
   if (p.empty()) return Err(ErrorCode::kTooShort, "log: no command byte");
   const std::uint8_t cmd = p[0];
-  if (ch == 1) {
-    if (cmd < 2 || cmd > 8)
-      return Err(ErrorCode::kUnknownType, "log_control_reply: unknown command");
-    SBLIMP_CRTP_AT_LEAST(p, 3, "log_control_reply");
-    LogControlReply m;
-    m.command = cmd;
-    m.block_id = r.u8();
-    m.error_code = r.u8();
-    return Message{m};
+  if (ch == 0) {
+    if (cmd == 3) {
+      SBLIMP_CRTP_SIZE(p, 1, "log_toc_info");
+      return Message{LogTocInfoRequest{}};
+    }
+    if (cmd == 2) {
+      SBLIMP_CRTP_SIZE(p, 3, "log_toc_item");
+      return Message{LogTocItemRequest{r.u16()}};
+    }
+    return Err(ErrorCode::kUnknownType,
+               "log toc: unknown command (V1 commands 0 and 1 not decoded)");
   }
+  switch (cmd) {
+    case 2:
+      SBLIMP_CRTP_SIZE(p, 2, "log_delete_block");
+      return Message{LogDeleteBlock{r.u8()}};
+    case 3: {
+      SBLIMP_CRTP_SIZE(p, 3, "log_start_block");
+      LogStartBlock m;
+      m.block_id = r.u8();
+      m.period_10ms = r.u8();
+      return Message{m};
+    }
+    case 4:
+      SBLIMP_CRTP_SIZE(p, 2, "log_stop_block");
+      return Message{LogStopBlock{r.u8()}};
+    case 5:
+      SBLIMP_CRTP_SIZE(p, 1, "log_reset");
+      return Message{LogReset{}};
+    case 6:
+      return DecodeBlock<LogCreateBlock>(
+          p, "log_create_block: no block id", "log_create_block: entries are not 3 bytes each",
+          "log_create_block: entry type's low nibble is not a log type");
+    case 7:
+      return DecodeBlock<LogAppendBlock>(
+          p, "log_append_block: no block id", "log_append_block: entries are not 3 bytes each",
+          "log_append_block: entry type's low nibble is not a log type");
+    default:
+      return Err(ErrorCode::kUnknownType,
+                 "log control: unknown command (V1 0/1 and start V2 8 not decoded)");
+  }
+}
+
+// Log port, from the Crazyflie, TOC channel 0: info and item replies.
+Result<Message> DecodeLogTocReply(const Packet& p, std::uint8_t cmd) {
+  Reader r(p, 1);
   if (cmd == 3) {
     if (p.size() < 9)
       return Err(ErrorCode::kTooShort, "log_toc_info_reply: bad TOC reply, under 9 bytes");
@@ -600,112 +581,156 @@ Result<Message> DecodeLog(const Packet& p, Direction dir) {
   return Err(ErrorCode::kUnknownType, "log toc reply: unknown command");
 }
 
+// Log port, from the Crazyflie: TOC replies (0), control replies (1), data (2).
+Result<Message> DecodeLogDownlink(const Packet& p) {
+  const std::uint8_t ch = p.channel();
+  Reader r(p, 1);
+  if (ch == 2) {
+    if (p.size() < 4) return Err(ErrorCode::kTooShort, "log_data: no block id and timestamp");
+    Reader d(p);
+    LogData m;
+    m.block_id = d.u8();
+    m.timestamp_ms = d.u24();
+    for (std::size_t i = 4; i < p.size(); ++i) (void)m.values.push_back(p[i]);
+    return Message{m};
+  }
+  if (p.empty()) return Err(ErrorCode::kTooShort, "log: no command byte");
+  const std::uint8_t cmd = p[0];
+  if (ch == 1) {
+    if (cmd < 2 || cmd > 8)
+      return Err(ErrorCode::kUnknownType, "log_control_reply: unknown command");
+    SBLIMP_CRTP_AT_LEAST(p, 3, "log_control_reply");
+    LogControlReply m;
+    m.command = cmd;
+    m.block_id = r.u8();
+    m.error_code = r.u8();
+    return Message{m};
+  }
+  return DecodeLogTocReply(p, cmd);
+}
+
+Result<Message> DecodeLog(const Packet& p, Direction dir) {
+  if (p.channel() == 3) return Err(ErrorCode::kUnknownChannel, "log: channel 3 not used");
+  return dir == Direction::kToCrazyflie ? DecodeLogUplink(p) : DecodeLogDownlink(p);
+}
+
 // --- param (port 2) ---------------------------------------------------------
 
-Result<Message> DecodeParam(const Packet& p, Direction dir) {
+// Param port, to the Crazyflie, misc channel 3: set by name.
+Result<Message> DecodeParamSetByName(const Packet& p) {
+  if (p.empty()) return Err(ErrorCode::kTooShort, "param misc: no command byte");
+  if (p[0] != 0) {
+    return Err(ErrorCode::kUnknownType, "param misc: only set-by-name (0) is decoded");
+  }
+  Names names;
+  if (!ReadNames(p, 1, &names)) {
+    return Err(ErrorCode::kBadValue,
+               "param_set_by_name: group and name not two NUL-terminated printable names");
+  }
+  if (names.end >= p.size())
+    return Err(ErrorCode::kTooShort, "param_set_by_name: no type byte");
+  const std::uint8_t type = p[names.end];
+  const std::size_t size = ParamTypeSize(type);
+  if (size == 0)
+    return Err(ErrorCode::kBadValue, "param_set_by_name: type is not a param type");
+  const std::size_t need = names.end + 1 + size;
+  if (p.size() < need)
+    return Err(ErrorCode::kTooShort, "param_set_by_name: value shorter than its type");
+  if (p.size() > need)
+    return Err(ErrorCode::kTooLong, "param_set_by_name: bytes after the value");
+  ParamSetByName m;
+  m.group = names.group;
+  m.name = names.name;
+  m.type = static_cast<ParamType>(type);
+  CopyBytes(p, names.end + 1, &m.value);
+  return Message{m};
+}
+
+// Param port, to the Crazyflie: TOC (0), read (1), write (2), misc (3).
+Result<Message> DecodeParamUplink(const Packet& p) {
   const std::uint8_t ch = p.channel();
   Reader r(p);
-  if (dir == Direction::kToCrazyflie) {
-    switch (ch) {
-      case 0: {
-        if (p.empty()) return Err(ErrorCode::kTooShort, "param toc: no command byte");
-        r.u8();
-        if (p[0] == 3) {
-          SBLIMP_CRTP_SIZE(p, 1, "param_toc_info");
-          return Message{ParamTocInfoRequest{}};
-        }
-        if (p[0] == 2) {
-          SBLIMP_CRTP_SIZE(p, 3, "param_toc_item");
-          return Message{ParamTocItemRequest{r.u16()}};
-        }
-        return Err(ErrorCode::kUnknownType,
-                   "param toc: unknown command (V1 commands 0 and 1 not decoded)");
-      }
-      case 1:
-        SBLIMP_CRTP_SIZE(p, 2, "param_read");
-        return Message{ParamReadRequest{r.u16()}};
-      case 2: {
-        if (p.size() < 3) return Err(ErrorCode::kTooShort, "param_write: no value");
-        if (!IsValueSize(p.size() - 2)) {
-          return Err(ErrorCode::kBadLength, "param_write: value not 1, 2, 4 or 8 bytes");
-        }
-        ParamWriteRequest m;
-        m.id = r.u16();
-        CopyBytes(p, 2, &m.value);
-        return Message{m};
-      }
-      default: {
-        if (p.empty()) return Err(ErrorCode::kTooShort, "param misc: no command byte");
-        if (p[0] != 0) {
-          return Err(ErrorCode::kUnknownType, "param misc: only set-by-name (0) is decoded");
-        }
-        Names names;
-        if (!ReadNames(p, 1, &names)) {
-          return Err(ErrorCode::kBadValue,
-                     "param_set_by_name: group and name not two NUL-terminated printable names");
-        }
-        if (names.end >= p.size())
-          return Err(ErrorCode::kTooShort, "param_set_by_name: no type byte");
-        const std::uint8_t type = p[names.end];
-        const std::size_t size = ParamTypeSize(type);
-        if (size == 0)
-          return Err(ErrorCode::kBadValue, "param_set_by_name: type is not a param type");
-        const std::size_t need = names.end + 1 + size;
-        if (p.size() < need)
-          return Err(ErrorCode::kTooShort, "param_set_by_name: value shorter than its type");
-        if (p.size() > need)
-          return Err(ErrorCode::kTooLong, "param_set_by_name: bytes after the value");
-        ParamSetByName m;
-        m.group = names.group;
-        m.name = names.name;
-        m.type = static_cast<ParamType>(type);
-        CopyBytes(p, names.end + 1, &m.value);
-        return Message{m};
-      }
-    }
-  }
-  // From the Crazyflie.
   switch (ch) {
     case 0: {
-      if (p.empty()) return Err(ErrorCode::kTooShort, "param toc reply: no command byte");
+      if (p.empty()) return Err(ErrorCode::kTooShort, "param toc: no command byte");
       r.u8();
       if (p[0] == 3) {
-        if (p.size() < 7) {
-          return Err(ErrorCode::kTooShort,
-                     "param_toc_info_reply: bad TOC reply, under 7 bytes");
-        }
-        ParamTocInfo m;
-        m.count = r.u16();
-        m.crc = r.u32();
-        return Message{m};
+        SBLIMP_CRTP_SIZE(p, 1, "param_toc_info");
+        return Message{ParamTocInfoRequest{}};
       }
       if (p[0] == 2) {
-        if (p.size() == 1) {
-          return Err(ErrorCode::kTocIndexOutOfRange,
-                     "param_toc_item_reply: the Crazyflie has no item at that index");
-        }
-        if (p.size() < 8)
-          return Err(ErrorCode::kTooShort, "param_toc_item_reply: bad TOC reply, too short");
-        ParamTocItem m;
-        m.id = r.u16();
-        m.metadata = r.u8();
-        if (ParamTypeSize(m.metadata & 0x0Fu) == 0 || (m.metadata & 0x80u) != 0) {
-          return Err(ErrorCode::kBadToc,
-                     "param_toc_item_reply: bad TOC reply, metadata is not a param type");
-        }
-        Names names;
-        if (!ReadNames(p, 4, &names)) {
-          return Err(ErrorCode::kBadToc,
-                     "param_toc_item_reply: bad TOC reply, group and name not two NUL-terminated "
-                     "printable names");
-        }
-        // Bytes after the name's NUL are ignored (cflib's ParamTocElement).
-        m.group = names.group;
-        m.name = names.name;
-        return Message{m};
+        SBLIMP_CRTP_SIZE(p, 3, "param_toc_item");
+        return Message{ParamTocItemRequest{r.u16()}};
       }
-      return Err(ErrorCode::kUnknownType, "param toc reply: unknown command");
+      return Err(ErrorCode::kUnknownType,
+                 "param toc: unknown command (V1 commands 0 and 1 not decoded)");
     }
+    case 1:
+      SBLIMP_CRTP_SIZE(p, 2, "param_read");
+      return Message{ParamReadRequest{r.u16()}};
+    case 2: {
+      if (p.size() < 3) return Err(ErrorCode::kTooShort, "param_write: no value");
+      if (!IsValueSize(p.size() - 2)) {
+        return Err(ErrorCode::kBadLength, "param_write: value not 1, 2, 4 or 8 bytes");
+      }
+      ParamWriteRequest m;
+      m.id = r.u16();
+      CopyBytes(p, 2, &m.value);
+      return Message{m};
+    }
+    default: return DecodeParamSetByName(p);
+  }
+}
+
+// Param port, from the Crazyflie, TOC channel 0: info and item replies.
+Result<Message> DecodeParamTocReply(const Packet& p) {
+  Reader r(p);
+  if (p.empty()) return Err(ErrorCode::kTooShort, "param toc reply: no command byte");
+  r.u8();
+  if (p[0] == 3) {
+    if (p.size() < 7) {
+      return Err(ErrorCode::kTooShort,
+                 "param_toc_info_reply: bad TOC reply, under 7 bytes");
+    }
+    ParamTocInfo m;
+    m.count = r.u16();
+    m.crc = r.u32();
+    return Message{m};
+  }
+  if (p[0] == 2) {
+    if (p.size() == 1) {
+      return Err(ErrorCode::kTocIndexOutOfRange,
+                 "param_toc_item_reply: the Crazyflie has no item at that index");
+    }
+    if (p.size() < 8)
+      return Err(ErrorCode::kTooShort, "param_toc_item_reply: bad TOC reply, too short");
+    ParamTocItem m;
+    m.id = r.u16();
+    m.metadata = r.u8();
+    if (ParamTypeSize(m.metadata & 0x0Fu) == 0 || (m.metadata & 0x80u) != 0) {
+      return Err(ErrorCode::kBadToc,
+                 "param_toc_item_reply: bad TOC reply, metadata is not a param type");
+    }
+    Names names;
+    if (!ReadNames(p, 4, &names)) {
+      return Err(ErrorCode::kBadToc,
+                 "param_toc_item_reply: bad TOC reply, group and name not two NUL-terminated "
+                 "printable names");
+    }
+    // Bytes after the name's NUL are ignored (cflib's ParamTocElement).
+    m.group = names.group;
+    m.name = names.name;
+    return Message{m};
+  }
+  return Err(ErrorCode::kUnknownType, "param toc reply: unknown command");
+}
+
+// Param port, from the Crazyflie: TOC (0), read (1), write (2), misc (3) replies.
+Result<Message> DecodeParamDownlink(const Packet& p) {
+  const std::uint8_t ch = p.channel();
+  Reader r(p);
+  switch (ch) {
+    case 0: return DecodeParamTocReply(p);
     case 1: {
       if (p.size() < 3) return Err(ErrorCode::kTooShort, "param_read_reply: no status byte");
       ParamReadReply m;
@@ -753,6 +778,10 @@ Result<Message> DecodeParam(const Packet& p, Direction dir) {
       return Message{m};
     }
   }
+}
+
+Result<Message> DecodeParam(const Packet& p, Direction dir) {
+  return dir == Direction::kToCrazyflie ? DecodeParamUplink(p) : DecodeParamDownlink(p);
 }
 
 // --- platform, console, link -------------------------------------------------
