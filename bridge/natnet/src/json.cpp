@@ -65,6 +65,117 @@ const char* LayoutName(FrameLayout layout) {
   return "unsupported";
 }
 
+// The frame's clock: camera ticks, the latency they give, the precision stamp.
+void AppendTiming(std::string* out, const Frame& f, const FrameJsonOptions& options) {
+  Key(out, "ticks");
+  *out += '{';
+  Key(out, "mid_exposure");
+  AppendInteger(out, f.mid_exposure_ticks);
+  *out += ',';
+  Key(out, "data_received");
+  AppendInteger(out, f.data_received_ticks);
+  *out += ',';
+  Key(out, "transmit");
+  AppendInteger(out, f.transmit_ticks);
+  *out += "},";
+  if (options.clock_frequency_hz) {
+    Key(out, "latency");
+    if (const auto l = ComputeLatency(f, *options.clock_frequency_hz)) {
+      *out += '{';
+      Key(out, "software_s");
+      AppendNumber(out, l->software_s);
+      *out += ',';
+      Key(out, "system_s");
+      if (l->has_system) {
+        AppendNumber(out, l->system_s);
+      } else {
+        *out += "null";
+      }
+      *out += "},";
+    } else {
+      *out += "null,";
+    }
+  }
+  if (f.has_precision_timestamp) {
+    Key(out, "precision_timestamp");
+    *out += '{';
+    Key(out, "s");
+    AppendInteger(out, f.precision_timestamp_s);
+    *out += ',';
+    Key(out, "fraction");
+    AppendInteger(out, f.precision_timestamp_fraction);
+    *out += "},";
+  }
+}
+
+// The frame's flags and its counts of each kind of data.
+void AppendParamsAndCounts(std::string* out, const Frame& f) {
+  Key(out, "params");
+  *out += '{';
+  Key(out, "recording");
+  AppendBool(out, f.recording());
+  *out += ',';
+  Key(out, "model_list_changed");
+  AppendBool(out, f.model_list_changed());
+  *out += ',';
+  Key(out, "edit_mode");
+  AppendBool(out, f.edit_mode());
+  *out += ',';
+  Key(out, "bitstream_changed");
+  AppendBool(out, f.bitstream_changed());
+  *out += "},";
+  Key(out, "counts");
+  *out += '{';
+  const std::pair<const char*, std::int32_t> counts[] = {
+      {"marker_sets", f.counts.marker_sets},
+      {"unlabeled_markers", f.counts.unlabeled_markers},
+      {"rigid_bodies", static_cast<std::int32_t>(f.rigid_body_count)},
+      {"skeletons", f.counts.skeletons},
+      {"assets", f.counts.assets},
+      {"labeled_markers", f.counts.labeled_markers},
+      {"force_plates", f.counts.force_plates},
+      {"devices", f.counts.devices}};
+  bool first = true;
+  for (const auto& [name, n] : counts) {
+    if (!first) *out += ',';
+    first = false;
+    Key(out, name);
+    AppendInteger(out, n);
+  }
+  *out += "},";
+}
+
+void AppendRigidBody(std::string* out, const RigidBody& b, const FrameJsonOptions& options) {
+  *out += '{';
+  Key(out, "id");
+  AppendInteger(out, b.id);
+  *out += ',';
+  Key(out, "p_m");
+  AppendArray(out, b.p_M_m);
+  *out += ',';
+  Key(out, "q_wxyz");
+  AppendArray(out, b.q_MB_wxyz);
+  *out += ',';
+  Key(out, "tracking_valid");
+  AppendBool(out, b.tracking_valid);
+  *out += ',';
+  Key(out, "mean_error_m");
+  AppendNumber(out, b.mean_error_m);
+  *out += ',';
+  Key(out, "issue");
+  AppendJsonString(out, ToString(b.issue));
+  if (options.world_up) {
+    const WorldPose w = ToWorld(*options.world_up, b);
+    *out += ',';
+    Key(out, "p_W_m");
+    AppendArray(out, std::array<double, 3>{w.p_W_m.x(), w.p_W_m.y(), w.p_W_m.z()});
+    *out += ',';
+    Key(out, "q_WB_wxyz");
+    AppendArray(out, std::array<double, 4>{w.q_WB.w(), w.q_WB.x(), w.q_WB.y(), w.q_WB.z()});
+  }
+  *out += '}';
+}
+
 }  // namespace
 
 std::string FormatFrameJson(const Frame& f, const FrameJsonOptions& options) {
@@ -86,111 +197,13 @@ std::string FormatFrameJson(const Frame& f, const FrameJsonOptions& options) {
   Key(&out, "timecode_subframe");
   AppendInteger(&out, f.timecode_subframe);
   out += ',';
-  Key(&out, "ticks");
-  out += '{';
-  Key(&out, "mid_exposure");
-  AppendInteger(&out, f.mid_exposure_ticks);
-  out += ',';
-  Key(&out, "data_received");
-  AppendInteger(&out, f.data_received_ticks);
-  out += ',';
-  Key(&out, "transmit");
-  AppendInteger(&out, f.transmit_ticks);
-  out += "},";
-  if (options.clock_frequency_hz) {
-    Key(&out, "latency");
-    if (const auto l = ComputeLatency(f, *options.clock_frequency_hz)) {
-      out += '{';
-      Key(&out, "software_s");
-      AppendNumber(&out, l->software_s);
-      out += ',';
-      Key(&out, "system_s");
-      if (l->has_system) {
-        AppendNumber(&out, l->system_s);
-      } else {
-        out += "null";
-      }
-      out += "},";
-    } else {
-      out += "null,";
-    }
-  }
-  if (f.has_precision_timestamp) {
-    Key(&out, "precision_timestamp");
-    out += '{';
-    Key(&out, "s");
-    AppendInteger(&out, f.precision_timestamp_s);
-    out += ',';
-    Key(&out, "fraction");
-    AppendInteger(&out, f.precision_timestamp_fraction);
-    out += "},";
-  }
-  Key(&out, "params");
-  out += '{';
-  Key(&out, "recording");
-  AppendBool(&out, f.recording());
-  out += ',';
-  Key(&out, "model_list_changed");
-  AppendBool(&out, f.model_list_changed());
-  out += ',';
-  Key(&out, "edit_mode");
-  AppendBool(&out, f.edit_mode());
-  out += ',';
-  Key(&out, "bitstream_changed");
-  AppendBool(&out, f.bitstream_changed());
-  out += "},";
-  Key(&out, "counts");
-  out += '{';
-  const std::pair<const char*, std::int32_t> counts[] = {
-      {"marker_sets", f.counts.marker_sets},
-      {"unlabeled_markers", f.counts.unlabeled_markers},
-      {"rigid_bodies", static_cast<std::int32_t>(f.rigid_body_count)},
-      {"skeletons", f.counts.skeletons},
-      {"assets", f.counts.assets},
-      {"labeled_markers", f.counts.labeled_markers},
-      {"force_plates", f.counts.force_plates},
-      {"devices", f.counts.devices}};
-  bool first = true;
-  for (const auto& [name, n] : counts) {
-    if (!first) out += ',';
-    first = false;
-    Key(&out, name);
-    AppendInteger(&out, n);
-  }
-  out += "},";
+  AppendTiming(&out, f, options);
+  AppendParamsAndCounts(&out, f);
   Key(&out, "rigid_bodies");
   out += '[';
   for (std::size_t i = 0; i < f.rigid_body_count && i < kMaxRigidBodies; ++i) {
-    const RigidBody& b = f.rigid_bodies[i];
     if (i) out += ',';
-    out += '{';
-    Key(&out, "id");
-    AppendInteger(&out, b.id);
-    out += ',';
-    Key(&out, "p_m");
-    AppendArray(&out, b.p_M_m);
-    out += ',';
-    Key(&out, "q_wxyz");
-    AppendArray(&out, b.q_MB_wxyz);
-    out += ',';
-    Key(&out, "tracking_valid");
-    AppendBool(&out, b.tracking_valid);
-    out += ',';
-    Key(&out, "mean_error_m");
-    AppendNumber(&out, b.mean_error_m);
-    out += ',';
-    Key(&out, "issue");
-    AppendJsonString(&out, ToString(b.issue));
-    if (options.world_up) {
-      const WorldPose w = ToWorld(*options.world_up, b);
-      out += ',';
-      Key(&out, "p_W_m");
-      AppendArray(&out, std::array<double, 3>{w.p_W_m.x(), w.p_W_m.y(), w.p_W_m.z()});
-      out += ',';
-      Key(&out, "q_WB_wxyz");
-      AppendArray(&out, std::array<double, 4>{w.q_WB.w(), w.q_WB.x(), w.q_WB.y(), w.q_WB.z()});
-    }
-    out += '}';
+    AppendRigidBody(&out, f.rigid_bodies[i], options);
   }
   out += "]}";
   return out;
