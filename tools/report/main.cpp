@@ -16,11 +16,84 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "sblimp/record/recorder.h"
 #include "sblimp/report/report.h"
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The run folder holds an SQLite recording; an exit code (2, said) when not.
+std::optional<int> CheckRunDir(const std::string& run_dir, const fs::path& recording) {
+  if (!fs::is_directory(run_dir)) {
+    std::cerr << "sblimp-report: " << run_dir << " is not a directory\n";
+    return 2;
+  }
+  if (!fs::is_regular_file(recording)) {
+    std::cerr << "sblimp-report: no recording in " << run_dir << " (expected " << recording.string()
+              << ")\n";
+    return 2;
+  }
+  // A plain message for a file that is no SQLite database at all (a
+  // truncated copy, a placeholder), before SQLite is asked.
+  std::ifstream in(recording, std::ios::binary);
+  char magic[16] = {};
+  in.read(magic, sizeof magic);
+  if (!in || std::string(magic, sizeof magic) != std::string("SQLite format 3\0", 16)) {
+    std::cerr << "sblimp-report: " << recording.string() << " is not an SQLite file\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+// sim_summary.json and launch.json, when there; one that does not read is
+// ignored, saying so.
+void MergeRunFiles(const fs::path& dir, sblimp::report::RunScore* score) {
+  using namespace sblimp;
+  const fs::path sim_summary = dir / "sim_summary.json";
+  if (fs::exists(sim_summary)) {
+    try {
+      score->sim = report::ReadSimSummary(sim_summary.string());
+    } catch (const report::ReportError& e) {
+      std::cerr << "sblimp-report: ignoring " << e.what() << "\n";
+    }
+  }
+  const fs::path launch = dir / "launch.json";
+  if (fs::exists(launch)) {
+    try {
+      score->launch = report::ReadLaunchRecord(launch.string());
+    } catch (const report::ReportError& e) {
+      std::cerr << "sblimp-report: ignoring " << e.what() << "\n";
+    }
+  }
+}
+
+// summary.json (written whole, then renamed) and the plots; throws on a
+// write that fails.
+void WriteOutputs(const fs::path& dir, const sblimp::record::RecordDb& db,
+                  const sblimp::report::RunScore& score) {
+  using namespace sblimp;
+  const fs::path json = dir / "summary.json";
+  const fs::path tmp = dir / "summary.json.tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << report::SummaryJson(score);
+    out.close();
+    if (!out) throw report::ReportError("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, json);
+  const report::PlotResult plots = report::WritePlots(db, score, (dir / "plots").string());
+  std::cout << "\nwrote " << json.string() << "\n";
+  if (plots.plotted) {
+    for (const std::string& f : plots.files) std::cout << "wrote " << f << "\n";
+  } else {
+    std::cout << "plots skipped: " << plots.message << "\n";
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sblimp;
@@ -51,27 +124,7 @@ int main(int argc, char** argv) {
 
   const fs::path dir(run_dir);
   const fs::path recording = dir / "recording.sqlite";
-  if (!fs::is_directory(dir)) {
-    std::cerr << "sblimp-report: " << run_dir << " is not a directory\n";
-    return 2;
-  }
-  if (!fs::is_regular_file(recording)) {
-    std::cerr << "sblimp-report: no recording in " << run_dir << " (expected " << recording.string()
-              << ")\n";
-    return 2;
-  }
-
-  // A plain message for a file that is no SQLite database at all (a
-  // truncated copy, a placeholder), before SQLite is asked.
-  {
-    std::ifstream in(recording, std::ios::binary);
-    char magic[16] = {};
-    in.read(magic, sizeof magic);
-    if (!in || std::string(magic, sizeof magic) != std::string("SQLite format 3\0", 16)) {
-      std::cerr << "sblimp-report: " << recording.string() << " is not an SQLite file\n";
-      return 2;
-    }
-  }
+  if (const auto bad = CheckRunDir(run_dir, recording)) return *bad;
 
   report::RunScore score;
   std::unique_ptr<record::RecordDb> db;
@@ -82,23 +135,7 @@ int main(int argc, char** argv) {
     std::cerr << "sblimp-report: " << e.what() << "\n";
     return 2;
   }
-  const fs::path sim_summary = dir / "sim_summary.json";
-  if (fs::exists(sim_summary)) {
-    try {
-      score.sim = report::ReadSimSummary(sim_summary.string());
-    } catch (const report::ReportError& e) {
-      std::cerr << "sblimp-report: ignoring " << e.what() << "\n";
-    }
-  }
-
-  const fs::path launch = dir / "launch.json";
-  if (fs::exists(launch)) {
-    try {
-      score.launch = report::ReadLaunchRecord(launch.string());
-    } catch (const report::ReportError& e) {
-      std::cerr << "sblimp-report: ignoring " << e.what() << "\n";
-    }
-  }
+  MergeRunFiles(dir, &score);
   try {
     report::JudgeRun(*db, &score);
   } catch (const std::exception& e) {
@@ -108,22 +145,7 @@ int main(int argc, char** argv) {
 
   std::cout << report::SummaryTable(score);
   try {
-    const fs::path json = dir / "summary.json";
-    const fs::path tmp = dir / "summary.json.tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out << report::SummaryJson(score);
-      out.close();
-      if (!out) throw report::ReportError("cannot write " + tmp.string());
-    }
-    fs::rename(tmp, json);
-    const report::PlotResult plots = report::WritePlots(*db, score, (dir / "plots").string());
-    std::cout << "\nwrote " << json.string() << "\n";
-    if (plots.plotted) {
-      for (const std::string& f : plots.files) std::cout << "wrote " << f << "\n";
-    } else {
-      std::cout << "plots skipped: " << plots.message << "\n";
-    }
+    WriteOutputs(dir, *db, score);
   } catch (const std::exception& e) {
     std::cerr << "sblimp-report: " << e.what() << "\n";
     return 1;

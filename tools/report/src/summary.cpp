@@ -170,8 +170,10 @@ std::string LaunchJson(const LaunchRecord& launch) {
   return o.str();
 }
 
-std::string SummaryTable(const RunScore& score) {
-  std::ostringstream o;
+namespace {
+
+// The run in two lines: vehicles, time scored, the world's summary.
+void AppendRunHeader(std::ostringstream& o, const RunScore& score) {
   o << "sblimp-report: " << score.vehicles.size() << " vehicle" << (score.vehicles.size() == 1 ? "" : "s")
     << ", " << Fixed(score.sim_time_s, 2) << " s of ground truth, first " << Fixed(score.settle_s, 1)
     << " s skipped\n";
@@ -183,7 +185,22 @@ std::string SummaryTable(const RunScore& score) {
       << "x real time), missed ticks " << s.missed_ticks << ", contacts " << s.contacts
       << "\n  ground truth digest " << (s.truth_digest.empty() ? "-" : s.truth_digest) << "\n";
   }
-  o << "\n";
+}
+
+// One word for the worst thing that happened to the vehicle (the
+// timeline table has the times): a lost or stopped blimp's errors cover
+// only the time its agent flew it.
+std::string Flag(const VehicleTimeline& t) {
+  if (!std::isnan(t.watchdog_stop_s)) return "STOPPED";
+  if (!std::isnan(t.latched_s)) return "LATCHED";
+  if (!std::isnan(t.agent_lost_s)) return std::isnan(t.agent_back_s) ? "LOST" : "back";
+  if (!std::isnan(t.watchdog_hold_s)) return "held";
+  if (t.lost_samples > 0) return "gaps";
+  return "ok";
+}
+
+// The score table: one row per vehicle, and totals when there are several.
+void AppendScoreTable(std::ostringstream& o, const RunScore& score) {
   struct Col {
     const char* top;
     const char* bottom;
@@ -201,17 +218,6 @@ std::string SummaryTable(const RunScore& score) {
   };
   header(true);
   header(false);
-  // One word for the worst thing that happened to the vehicle (the
-  // timeline table below has the times): a lost or stopped blimp's errors
-  // cover only the time its agent flew it.
-  auto flag = [](const VehicleTimeline& t) -> std::string {
-    if (!std::isnan(t.watchdog_stop_s)) return "STOPPED";
-    if (!std::isnan(t.latched_s)) return "LATCHED";
-    if (!std::isnan(t.agent_lost_s)) return std::isnan(t.agent_back_s) ? "LOST" : "back";
-    if (!std::isnan(t.watchdog_hold_s)) return "held";
-    if (t.lost_samples > 0) return "gaps";
-    return "ok";
-  };
   auto row = [&](const std::string& name, const VehicleScore& v, bool is_total) {
     const std::vector<std::string> cells = {
         name,
@@ -225,7 +231,7 @@ std::string SummaryTable(const RunScore& score) {
         Fixed(v.saturation_share * 100.0, 2),
         std::to_string(v.contacts),
         Fixed(v.duration_s, 2),
-        is_total ? "" : flag(v.timeline)};
+        is_total ? "" : Flag(v.timeline)};
     for (std::size_t i = 0; i < cols.size(); ++i)
       o << (i ? "  " : "") << std::setw(cols[i].width) << cells[i];
     o << "\n";
@@ -238,6 +244,10 @@ std::string SummaryTable(const RunScore& score) {
     row("all", Totals(score), true);
   }
   if (score.vehicles.empty()) o << "  (no vehicle in the recording)\n";
+}
+
+// When something happened to a vehicle: the times of each event.
+void AppendTimelines(std::ostringstream& o, const RunScore& score) {
   bool any_flag = false;
   for (const VehicleScore& v : score.vehicles) any_flag = any_flag || v.timeline.flagged();
   if (any_flag) {
@@ -255,6 +265,10 @@ std::string SummaryTable(const RunScore& score) {
       o << line;
     }
   }
+}
+
+// Refused inputs, recording gaps, recorder outages.
+void AppendLosses(std::ostringstream& o, const RunScore& score) {
   bool any_refusal = false;
   for (const VehicleScore& v : score.vehicles) any_refusal = any_refusal || !v.timeline.rejections.empty();
   if (any_refusal) {
@@ -276,6 +290,17 @@ std::string SummaryTable(const RunScore& score) {
   if (score.outages > 0)
     o << "\nrecorder restarted " << score.outages << " time" << (score.outages == 1 ? "" : "s")
       << ": " << Fixed(score.outage_s, 2) << " s of wall time not recorded\n";
+}
+
+}  // namespace
+
+std::string SummaryTable(const RunScore& score) {
+  std::ostringstream o;
+  AppendRunHeader(o, score);
+  o << "\n";
+  AppendScoreTable(o, score);
+  AppendTimelines(o, score);
+  AppendLosses(o, score);
   return o.str();
 }
 

@@ -138,43 +138,45 @@ std::string Verdict::Line() const {
   return line;
 }
 
-void JudgeRun(const record::RecordDb& db, RunScore* score) {
-  Verdict& verdict = score->verdict;
-  verdict = Verdict{};
-  auto fail = [&](const std::string& why) { verdict.reasons.push_back(why); };
-  auto note = [&](const std::string& what) { verdict.notes.push_back(what); };
+namespace {
+
+// Adds to a verdict: a reason (fails the run) or a note.
+struct Judge {
+  Verdict& verdict;
+  void fail(const std::string& why) const { verdict.reasons.push_back(why); }
+  void note(const std::string& what) const { verdict.notes.push_back(what); }
   // A failure beyond its tolerance, a note within it.
-  auto judge = [&](bool beyond, const std::string& what) { beyond ? fail(what) : note(what); };
+  void judge(bool beyond, const std::string& what) const { beyond ? fail(what) : note(what); }
+};
 
-  const SimSummary* sim = score->sim ? &*score->sim : nullptr;
-  const LaunchRecord* launch = score->launch ? &*score->launch : nullptr;
-  const bool realtime = sim != nullptr && sim->mode != "lockstep";
-  const std::int64_t origin_ns = detail::TimeOrigin(db);
-
-  // The processes.
+// The processes and the world's ticks.
+void JudgeProcesses(const SimSummary* sim, const LaunchRecord* launch, const Judge& j) {
   if (launch != nullptr) {
     if (launch->world_exit_code != 0)
-      fail("the world ended with code " + std::to_string(launch->world_exit_code));
+      j.fail("the world ended with code " + std::to_string(launch->world_exit_code));
     for (const LaunchRecord::Child& c : launch->children) {
       if (c.ended_early)
-        fail(DiedReason(c));
+        j.fail(DiedReason(c));
       else if (c.restarts > 0 && c.name != "record")
-        note(c.name + " restarted " + std::to_string(c.restarts) + "x");
+        j.note(c.name + " restarted " + std::to_string(c.restarts) + "x");
     }
-    if (sim == nullptr) fail("no sim_summary.json: the world did not finish its run");
+    if (sim == nullptr) j.fail("no sim_summary.json: the world did not finish its run");
   }
-  if (sim != nullptr && sim->interrupted) fail("interrupted before its duration");
+  if (sim != nullptr && sim->interrupted) j.fail("interrupted before its duration");
 
-  // Ticks.
   if (sim != nullptr && sim->mode == "lockstep" && sim->missed_ticks > 0) {
     const std::int64_t allowed = launch != nullptr ? launch->missed_ticks_max : 0;
     const std::string what = std::to_string(sim->missed_ticks) + " missed lockstep tick" +
                              (sim->missed_ticks == 1 ? "" : "s") + " (tolerated " +
                              std::to_string(allowed) + ")";
-    judge(sim->missed_ticks > allowed, what);
+    j.judge(sim->missed_ticks > allowed, what);
   }
+}
 
-  // What the recording lost.
+// What the recording lost: samples, recorder outages, its end.
+void JudgeRecording(const record::RecordDb& db, const SimSummary* sim, const LaunchRecord* launch,
+                    RunScore* score, const Judge& j) {
+  const bool realtime = sim != nullptr && sim->mode != "lockstep";
   LoadGaps(db, realtime, score);
   LoadOutages(db, score);
   std::int64_t lost = 0, lost_best_effort = 0;
@@ -193,67 +195,89 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
     }
     const std::int64_t allowed = launch != nullptr ? launch->lost_samples_max : 0;
     what += "; tolerated " + std::to_string(allowed) + ")";
-    judge(lost > allowed, what);
+    j.judge(lost > allowed, what);
   }
   if (lost_best_effort > 0)
-    note(std::to_string(lost_best_effort) + " best-effort sensor samples lost (real time)");
+    j.note(std::to_string(lost_best_effort) + " best-effort sensor samples lost (real time)");
   if (score->outages > 0) {
     const std::int64_t allowed = launch != nullptr ? launch->recorder_restarts_max : 0;
     const std::string what = "the recorder restarted " + std::to_string(score->outages) +
                              "x: " + Seconds(score->outage_s) + " not recorded (tolerated " +
                              std::to_string(allowed) + ")";
-    judge(score->outages > allowed, what);
+    j.judge(score->outages > allowed, what);
   }
   if (sim != nullptr && score->sim_time_s < sim->sim_time_s - kCoverageSlack_s)
-    fail("the recording ends at " + Seconds(score->sim_time_s) + " of the world's " +
-         Seconds(sim->sim_time_s));
+    j.fail("the recording ends at " + Seconds(score->sim_time_s) + " of the world's " +
+           Seconds(sim->sim_time_s));
+}
 
-  // The vehicles.
+// One vehicle's timeline (from the world's events and the recording), and
+// what it says of the run.
+void JudgeVehicle(const record::RecordDb& db, const SimSummary::Vehicle* in_sim, bool have_sim,
+                  std::int64_t origin_ns, const RunScore& score, VehicleScore& v, const Judge& j) {
+  VehicleTimeline& t = v.timeline;
+  if (in_sim != nullptr) {
+    FillFromEvents(*in_sim, &t);
+    if (in_sim->foreign_commands > 0)
+      t.rejections["world_foreign_commands"] = in_sim->foreign_commands;
+    if (in_sim->foreign_statuses > 0)
+      t.rejections["world_foreign_statuses"] = in_sim->foreign_statuses;
+  }
+  LoadLatch(db, v.id, origin_ns, &t);
+  LoadRejections(db, v.id, &t);
+  for (const GapCount& g : score.gaps)
+    if (g.vehicle == v.id) t.lost_samples += g.lost;
+  const std::string name = "vehicle " + std::to_string(v.id);
+  if (!std::isnan(t.watchdog_stop_s))
+    j.fail(name + ": the world's watchdog stopped its rotors at " + Seconds(t.watchdog_stop_s) +
+           (std::isnan(t.agent_lost_s) ? "" : " (agent lost at " + Seconds(t.agent_lost_s) + ")"));
+  else if (!std::isnan(t.watchdog_hold_s))
+    j.note(name + ": the world's watchdog held level hover from " + Seconds(t.watchdog_hold_s));
+  if (!std::isnan(t.latched_s))
+    j.fail(name + ": its supervisor latched the motors off at " + Seconds(t.latched_s) +
+           (t.latched_reason.empty() ? "" : " (" + t.latched_reason + ")"));
+  if (!std::isnan(t.agent_lost_s) && std::isnan(t.agent_back_s))
+    j.fail(name + ": its agent was lost at " + Seconds(t.agent_lost_s) + " and never came back");
+  // Refusals cost nothing by themselves (a refused input never latches
+  // anything): named, and a reason only through what they caused above.
+  if (!t.rejections.empty()) {
+    std::string what = name + ": inputs refused (agent and world)";
+    bool first = true;
+    for (const auto& [counter, n] : t.rejections) {
+      what += (first ? " " : ", ") + std::to_string(n) + " " + counter;
+      first = false;
+    }
+    j.note(what);
+  }
+  if (have_sim && v.samples == 0 && score.sim_time_s > score.settle_s && in_sim != nullptr)
+    j.fail(name + ": never flown by its agent (no reference recorded)");
+}
+
+}  // namespace
+
+void JudgeRun(const record::RecordDb& db, RunScore* score) {
+  Verdict& verdict = score->verdict;
+  verdict = Verdict{};
+  const Judge j{verdict};
+  const SimSummary* sim = score->sim ? &*score->sim : nullptr;
+  const LaunchRecord* launch = score->launch ? &*score->launch : nullptr;
+  const std::int64_t origin_ns = detail::TimeOrigin(db);
+
+  JudgeProcesses(sim, launch, j);
+  JudgeRecording(db, sim, launch, score, j);
+
   std::map<std::uint16_t, const SimSummary::Vehicle*> in_sim;
   if (sim != nullptr)
     for (const SimSummary::Vehicle& v : sim->vehicles) in_sim[v.id] = &v;
   std::set<std::uint16_t> scored;
   for (VehicleScore& v : score->vehicles) {
     scored.insert(v.id);
-    VehicleTimeline& t = v.timeline;
-    if (const auto it = in_sim.find(v.id); it != in_sim.end()) {
-      FillFromEvents(*it->second, &t);
-      const SimSummary::Vehicle& sv = *it->second;
-      if (sv.foreign_commands > 0) t.rejections["world_foreign_commands"] = sv.foreign_commands;
-      if (sv.foreign_statuses > 0) t.rejections["world_foreign_statuses"] = sv.foreign_statuses;
-    }
-    LoadLatch(db, v.id, origin_ns, &t);
-    LoadRejections(db, v.id, &t);
-    for (const GapCount& g : score->gaps)
-      if (g.vehicle == v.id) t.lost_samples += g.lost;
-    const std::string name = "vehicle " + std::to_string(v.id);
-    if (!std::isnan(t.watchdog_stop_s))
-      fail(name + ": the world's watchdog stopped its rotors at " + Seconds(t.watchdog_stop_s) +
-           (std::isnan(t.agent_lost_s) ? "" : " (agent lost at " + Seconds(t.agent_lost_s) + ")"));
-    else if (!std::isnan(t.watchdog_hold_s))
-      note(name + ": the world's watchdog held level hover from " + Seconds(t.watchdog_hold_s));
-    if (!std::isnan(t.latched_s))
-      fail(name + ": its supervisor latched the motors off at " + Seconds(t.latched_s) +
-           (t.latched_reason.empty() ? "" : " (" + t.latched_reason + ")"));
-    if (!std::isnan(t.agent_lost_s) && std::isnan(t.agent_back_s))
-      fail(name + ": its agent was lost at " + Seconds(t.agent_lost_s) + " and never came back");
-    // Refusals cost nothing by themselves (a refused input never latches
-    // anything): named, and a reason only through what they caused above.
-    if (!t.rejections.empty()) {
-      std::string what = name + ": inputs refused (agent and world)";
-      bool first = true;
-      for (const auto& [counter, n] : t.rejections) {
-        what += (first ? " " : ", ") + std::to_string(n) + " " + counter;
-        first = false;
-      }
-      note(what);
-    }
-    if (sim != nullptr && v.samples == 0 && score->sim_time_s > score->settle_s &&
-        in_sim.count(v.id) > 0)
-      fail(name + ": never flown by its agent (no reference recorded)");
+    const auto it = in_sim.find(v.id);
+    JudgeVehicle(db, it != in_sim.end() ? it->second : nullptr, sim != nullptr, origin_ns, *score,
+                 v, j);
   }
   for (const auto& [id, sv] : in_sim)
-    if (scored.count(id) == 0) fail("vehicle " + std::to_string(id) + ": not in the recording");
+    if (scored.count(id) == 0) j.fail("vehicle " + std::to_string(id) + ": not in the recording");
 
   verdict.clean = verdict.reasons.empty();
 }
