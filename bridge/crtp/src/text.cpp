@@ -580,333 +580,371 @@ struct Entry {
   Parser parse;
 };
 
+using Add = std::function<void(const char* kind, const char* synopsis, const char* help, Parser)>;
+
+// The generic and legacy commanders' setpoints.
+void AddCommanderEntries(const Add& add) {
+  add("stop", "", "generic commander stop: motors off", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, Stop{});
+  });
+  add("velocity_world", "VX_M_S VY_M_S VZ_M_S YAWRATE_DPS",
+      "world-frame velocity and yaw rate (send_velocity_world_setpoint)", [](Args& a) {
+        VelocityWorld m;
+        if (a.count(4, 4, "VX_M_S VY_M_S VZ_M_S YAWRATE_DPS")) {
+          m = VelocityWorld{a.f(0), a.f(1), a.f(2), a.f(3)};
+        }
+        return Done(a, m);
+      });
+  add("zdistance", "ROLL_DEG PITCH_DEG YAWRATE_DPS ZDISTANCE_M",
+      "attitude, yaw rate and absolute height (send_zdistance_setpoint)", [](Args& a) {
+        ZDistance m;
+        if (a.count(4, 4, "ROLL_DEG PITCH_DEG YAWRATE_DPS ZDISTANCE_M")) {
+          m = ZDistance{a.f(0), a.f(1), a.f(2), a.f(3)};
+        }
+        return Done(a, m);
+      });
+  add("hover", "VX_M_S VY_M_S YAWRATE_DPS ZDISTANCE_M",
+      "body-frame velocity, yaw rate, height (send_hover_setpoint)", [](Args& a) {
+        Hover m;
+        if (a.count(4, 4, "VX_M_S VY_M_S YAWRATE_DPS ZDISTANCE_M")) {
+          m = Hover{a.f(0), a.f(1), a.f(2), a.f(3)};
+        }
+        return Done(a, m);
+      });
+  add("position", "X_M Y_M Z_M YAW_DEG", "absolute position and yaw (send_position_setpoint)",
+      [](Args& a) {
+        Position m;
+        if (a.count(4, 4, "X_M Y_M Z_M YAW_DEG")) m = Position{a.f(0), a.f(1), a.f(2), a.f(3)};
+        return Done(a, m);
+      });
+  add("full_state",
+      "X_M Y_M Z_M VX VY VZ AX AY AZ QX QY QZ QW ROLLRATE PITCHRATE YAWRATE (m, m/s, m/s^2, "
+      "rad/s)",
+      "full state, quantized as cflib does (send_full_state_setpoint)", [](Args& a) {
+        FullState m;
+        if (a.count(16, 16, "X Y Z VX VY VZ AX AY AZ QX QY QZ QW ROLLRATE PITCHRATE YAWRATE")) {
+          FullStateSi si;
+          for (std::size_t k = 0; k < 3; ++k) {
+            si.p_m[k] = a.d(k);
+            si.v_m_s[k] = a.d(3 + k);
+            si.a_m_s2[k] = a.d(6 + k);
+            si.omega_rad_s[k] = a.d(13 + k);
+          }
+          for (std::size_t k = 0; k < 4; ++k) si.q_xyzw[k] = a.d(9 + k);
+          if (a.ok()) {
+            const auto fs = MakeFullState(si);
+            if (fs) {
+              m = *fs;
+            } else {
+              a.codec(fs.error());
+            }
+          }
+        }
+        return Done(a, m);
+      });
+  add("manual", "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST [RATE_MODE]",
+      "manual setpoint, raw 16-bit thrust (type 11)", [](Args& a) {
+        Manual m;
+        if (a.count(4, 5, "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST [RATE_MODE]")) {
+          m.roll_deg = a.f(0);
+          m.pitch_deg = a.f(1);
+          m.yawrate_dps = a.f(2);
+          m.thrust = a.u16(3);
+          if (a.has(4)) m.rate_mode = a.boolean(4);
+        }
+        return Done(a, m);
+      });
+  add("notify_stop", "[REMAIN_VALID_MS]",
+      "hand control back to the high-level commander (send_notify_setpoint_stop)", [](Args& a) {
+        NotifySetpointStop m;
+        if (a.count(0, 1, "[REMAIN_VALID_MS]") && a.has(0)) m.remain_valid_ms = a.u32(0);
+        return Done(a, m);
+      });
+  add("rpyt", "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST",
+      "legacy roll/pitch/yaw-rate/thrust, port 3 (send_setpoint)", [](Args& a) {
+        Rpyt m;
+        if (a.count(4, 4, "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST")) {
+          m.roll_deg = a.f(0);
+          m.pitch_deg = a.f(1);
+          m.yawrate_dps = a.f(2);
+          m.thrust = a.u16(3);
+        }
+        return Done(a, m);
+      });
+}
+
+// Localization: external position and pose, single and packed.
+void AddLocalizationEntries(const Add& add) {
+  add("extpos", "X_M Y_M Z_M", "external position (send_extpos)", [](Args& a) {
+    ExtPos m;
+    if (a.count(3, 3, "X_M Y_M Z_M")) m = ExtPos{a.f(0), a.f(1), a.f(2)};
+    return Done(a, m);
+  });
+  add("extpose", "X_M Y_M Z_M QX QY QZ QW", "external pose (send_extpose)", [](Args& a) {
+    ExtPose m;
+    if (a.count(7, 7, "X_M Y_M Z_M QX QY QZ QW")) {
+      m = ExtPose{a.f(0), a.f(1), a.f(2), a.f(3), a.f(4), a.f(5), a.f(6)};
+    }
+    return Done(a, m);
+  });
+  add("packed_extpos", "ID X_M Y_M Z_M [ID X_M Y_M Z_M]... (1-4 vehicles)",
+      "packed positions for a broadcast, mm", [](Args& a) {
+        PackedExtPos m;
+        if (a.size() == 0 || a.size() % 4 != 0 || a.size() > 16) {
+          a.fail("expected 4, 8, 12 or 16 arguments (ID X_M Y_M Z_M per vehicle), got " +
+                 std::to_string(a.size()));
+        }
+        for (std::size_t k = 0; a.ok() && k + 3 < a.size(); k += 4) {
+          const std::uint8_t id = a.u8(k);
+          const double x = a.d(k + 1), y = a.d(k + 2), z = a.d(k + 3);
+          if (!a.ok()) break;
+          const auto item = MakePackedPositionItem(id, x, y, z);
+          if (!item) {
+            a.codec(item.error());
+            break;
+          }
+          (void)m.items.push_back(*item);
+        }
+        return Done(a, m);
+      });
+  add("packed_extpose", "ID X_M Y_M Z_M QX QY QZ QW [...] (1-2 vehicles)",
+      "packed poses for a broadcast, mm and compressed quaternion", [](Args& a) {
+        PackedExtPose m;
+        if (a.size() != 8 && a.size() != 16) {
+          a.fail("expected 8 or 16 arguments (ID X_M Y_M Z_M QX QY QZ QW per vehicle), got " +
+                 std::to_string(a.size()));
+        }
+        for (std::size_t k = 0; a.ok() && k + 7 < a.size(); k += 8) {
+          const std::uint8_t id = a.u8(k);
+          double v[7];
+          for (std::size_t j = 0; j < 7; ++j) v[j] = a.d(k + 1 + j);
+          if (!a.ok()) break;
+          const auto item = MakePackedPoseItem(id, v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
+          if (!item) {
+            a.codec(item.error());
+            break;
+          }
+          (void)m.items.push_back(*item);
+        }
+        return Done(a, m);
+      });
+}
+
+// Emergency stop, its watchdog, arming and the supervisor.
+void AddSupervisorEntries(const Add& add) {
+  add("emergency_stop", "", "motors off and locked (supervisor at protocol >= 12)", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, EmergencyStop{});
+  });
+  add("emergency_stop_watchdog", "", "feed the emergency-stop watchdog (every < 1000 ms)",
+      [](Args& a) {
+        a.count(0, 0, "none");
+        return Done(a, EmergencyStopWatchdog{});
+      });
+  add("arming_request", "ARM", "arm (1) or disarm (0) (send_arming_request)", [](Args& a) {
+    ArmingRequest m;
+    if (a.count(1, 1, "ARM")) m.arm = a.boolean(0);
+    return Done(a, m);
+  });
+  add("crash_recovery_request", "", "recover after a crash (send_crash_recovery_request)",
+      [](Args& a) {
+        a.count(0, 0, "none");
+        return Done(a, CrashRecoveryRequest{});
+      });
+  add("read_bitfield", "", "ask for the supervisor state bitfield", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, SupervisorStateRequest{});
+  });
+}
+
+// The high-level commander.
+void AddHighLevelEntries(const Add& add) {
+  add("takeoff", "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]",
+      "high-level take-off (takeoff)", [](Args& a) {
+        return ParseTakeoffLand<Takeoff>(a, "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]");
+      });
+  add("land", "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]", "high-level landing (land)",
+      [](Args& a) {
+        return ParseTakeoffLand<Land>(a, "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]");
+      });
+  add("hl_stop", "[GROUP_MASK]", "high-level stop: motors off (stop)", [](Args& a) {
+    HlStop m;
+    if (a.count(0, 1, "[GROUP_MASK]") && a.has(0)) m.group_mask = a.u8(0);
+    return Done(a, m);
+  });
+  add("go_to", "X_M Y_M Z_M YAW_RAD DURATION_S [RELATIVE] [LINEAR] [GROUP_MASK]",
+      "high-level go-to (go_to)", [](Args& a) {
+        GoTo m;
+        if (a.count(5, 8, "X_M Y_M Z_M YAW_RAD DURATION_S [RELATIVE] [LINEAR] [GROUP_MASK]")) {
+          m.x_m = a.f(0);
+          m.y_m = a.f(1);
+          m.z_m = a.f(2);
+          m.yaw_rad = a.f(3);
+          m.duration_s = a.f(4);
+          if (a.has(5)) m.relative = a.boolean(5);
+          if (a.has(6)) m.linear = a.boolean(6);
+          if (a.has(7)) m.group_mask = a.u8(7);
+        }
+        return Done(a, m);
+      });
+  add("start_trajectory",
+      "TRAJECTORY_ID [TIME_SCALE] [RELATIVE_POSITION] [RELATIVE_YAW] [REVERSED] [GROUP_MASK]",
+      "run a defined trajectory (start_trajectory)", [](Args& a) {
+        StartTrajectory m;
+        if (a.count(1, 6,
+                    "TRAJECTORY_ID [TIME_SCALE] [RELATIVE_POSITION] [RELATIVE_YAW] "
+                    "[REVERSED] [GROUP_MASK]")) {
+          m.trajectory_id = a.u8(0);
+          if (a.has(1)) m.time_scale = a.f(1);
+          if (a.has(2)) m.relative_position = a.boolean(2);
+          if (a.has(3)) m.relative_yaw = a.boolean(3);
+          if (a.has(4)) m.reversed = a.boolean(4);
+          if (a.has(5)) m.group_mask = a.u8(5);
+        }
+        return Done(a, m);
+      });
+  add("define_trajectory", "TRAJECTORY_ID OFFSET_BYTES N_PIECES [TYPE]",
+      "define an uploaded trajectory (define_trajectory)", [](Args& a) {
+        DefineTrajectory m;
+        if (a.count(3, 4, "TRAJECTORY_ID OFFSET_BYTES N_PIECES [TYPE]")) {
+          m.trajectory_id = a.u8(0);
+          m.offset_bytes = a.u32(1);
+          m.n_pieces = a.u8(2);
+          if (a.has(3)) m.trajectory_type = a.u8(3);
+        }
+        return Done(a, m);
+      });
+}
+
+// The log port: TOC and blocks.
+void AddLogEntries(const Add& add) {
+  add("log_toc_info", "", "log TOC info request", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, LogTocInfoRequest{});
+  });
+  add("log_toc_item", "INDEX", "log TOC item request", [](Args& a) {
+    LogTocItemRequest m;
+    if (a.count(1, 1, "INDEX")) m.index = a.u16(0);
+    return Done(a, m);
+  });
+  add("log_reset", "", "delete every log block", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, LogReset{});
+  });
+  add("log_create_block", "BLOCK_ID TYPE:VAR_ID... (TYPE uint8..int32, float, fp16 or 0x77)",
+      "create a log block (LogConfig.create)",
+      [](Args& a) { return ParseBlock<LogCreateBlock>(a, "BLOCK_ID TYPE:VAR_ID..."); });
+  add("log_append_block", "BLOCK_ID TYPE:VAR_ID...", "append variables to a log block",
+      [](Args& a) { return ParseBlock<LogAppendBlock>(a, "BLOCK_ID TYPE:VAR_ID..."); });
+  add("log_start_block", "BLOCK_ID PERIOD_MS", "start a log block (sent as int(ms / 10))",
+      [](Args& a) {
+        LogStartBlock m;
+        if (a.count(2, 2, "BLOCK_ID PERIOD_MS")) {
+          m.block_id = a.u8(0);
+          const double ms = a.d(1);
+          const double period = std::trunc(ms / 10.0);  // cflib: int(period_in_ms / 10)
+          if (a.ok() && !(period > 0 && period < 255)) {
+            a.fail("PERIOD_MS must give 1..254 tens of ms (10..2549 ms), got '" + a.word(1) +
+                   "'");
+          }
+          if (a.ok()) m.period_10ms = static_cast<std::uint8_t>(period);
+        }
+        return Done(a, m);
+      });
+  add("log_stop_block", "BLOCK_ID", "stop a log block", [](Args& a) {
+    LogStopBlock m;
+    if (a.count(1, 1, "BLOCK_ID")) m.block_id = a.u8(0);
+    return Done(a, m);
+  });
+  add("log_delete_block", "BLOCK_ID", "delete a log block", [](Args& a) {
+    LogDeleteBlock m;
+    if (a.count(1, 1, "BLOCK_ID")) m.block_id = a.u8(0);
+    return Done(a, m);
+  });
+}
+
+// The param port: TOC, read, write, set by name.
+void AddParamEntries(const Add& add) {
+  add("param_toc_info", "", "param TOC info request", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, ParamTocInfoRequest{});
+  });
+  add("param_toc_item", "INDEX", "param TOC item request", [](Args& a) {
+    ParamTocItemRequest m;
+    if (a.count(1, 1, "INDEX")) m.index = a.u16(0);
+    return Done(a, m);
+  });
+  add("param_read", "ID", "read a param by TOC id", [](Args& a) {
+    ParamReadRequest m;
+    if (a.count(1, 1, "ID")) m.id = a.u16(0);
+    return Done(a, m);
+  });
+  add("param_write", "ID TYPE VALUE", "write a param by TOC id (set_value)", [](Args& a) {
+    ParamWriteRequest m;
+    if (a.count(3, 3, "ID TYPE VALUE")) {
+      m.id = a.u16(0);
+      ParamType type{};
+      if (!ParseParamType(a.word(1), &type)) {
+        a.fail("TYPE '" + a.word(1) + "' is not int8..int64, uint8..uint64, float or double");
+      } else if (a.ok()) {
+        m.value = ParseParamValue(a, type, 2);
+      }
+    }
+    return Done(a, m);
+  });
+  add("param_set_by_name", "GROUP.NAME TYPE VALUE",
+      "set a param without the TOC (e.g. stabilizer.controller uint8 5)", [](Args& a) {
+        ParamSetByName m;
+        if (a.count(3, 3, "GROUP.NAME TYPE VALUE")) {
+          const std::string& full = a.word(0);
+          const auto dot = full.find('.');
+          if (dot == std::string::npos ||
+              !Name::Make(std::string_view(full).substr(0, dot), &m.group) ||
+              !Name::Make(std::string_view(full).substr(dot + 1), &m.name)) {
+            a.fail("'" + full + "' is not GROUP.NAME (printable, 1..26 characters each)");
+          }
+          if (a.ok() && !ParseParamType(a.word(1), &m.type)) {
+            a.fail("TYPE '" + a.word(1) + "' is not int8..int64, uint8..uint64, float or double");
+          }
+          if (a.ok()) m.value = ParseParamValue(a, m.type, 2);
+        }
+        return Done(a, m);
+      });
+}
+
+// Platform and link: version probe, null packet, safelink.
+void AddLinkEntries(const Add& add) {
+  add("protocol_version", "", "ask for the CRTP protocol version (platform port 13)",
+      [](Args& a) {
+        a.count(0, 0, "none");
+        return Done(a, ProtocolVersionRequest{});
+      });
+  add("null", "", "null packet (idle poll)", [](Args& a) {
+    a.count(0, 0, "none");
+    return Done(a, NullPacket{});
+  });
+  add("safelink", "[ENABLE]", "radio side channel FF 05 01 turning safelink on", [](Args& a) {
+    SafelinkEnable m;
+    if (a.count(0, 1, "[ENABLE]") && a.has(0)) m.enable = a.boolean(0);
+    return Done(a, m);
+  });
+}
+
+// Every command, in the order help lists them.
 const std::vector<Entry>& Table() {
   static const std::vector<Entry> table = [] {
     std::vector<Entry> t;
-    auto add = [&t](const char* kind, const char* synopsis, const char* help, Parser p) {
+    const Add add = [&t](const char* kind, const char* synopsis, const char* help, Parser p) {
       t.push_back(Entry{CommandSpec{kind, synopsis, help}, std::move(p)});
     };
-    add("stop", "", "generic commander stop: motors off", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, Stop{});
-    });
-    add("velocity_world", "VX_M_S VY_M_S VZ_M_S YAWRATE_DPS",
-        "world-frame velocity and yaw rate (send_velocity_world_setpoint)", [](Args& a) {
-          VelocityWorld m;
-          if (a.count(4, 4, "VX_M_S VY_M_S VZ_M_S YAWRATE_DPS")) {
-            m = VelocityWorld{a.f(0), a.f(1), a.f(2), a.f(3)};
-          }
-          return Done(a, m);
-        });
-    add("zdistance", "ROLL_DEG PITCH_DEG YAWRATE_DPS ZDISTANCE_M",
-        "attitude, yaw rate and absolute height (send_zdistance_setpoint)", [](Args& a) {
-          ZDistance m;
-          if (a.count(4, 4, "ROLL_DEG PITCH_DEG YAWRATE_DPS ZDISTANCE_M")) {
-            m = ZDistance{a.f(0), a.f(1), a.f(2), a.f(3)};
-          }
-          return Done(a, m);
-        });
-    add("hover", "VX_M_S VY_M_S YAWRATE_DPS ZDISTANCE_M",
-        "body-frame velocity, yaw rate, height (send_hover_setpoint)", [](Args& a) {
-          Hover m;
-          if (a.count(4, 4, "VX_M_S VY_M_S YAWRATE_DPS ZDISTANCE_M")) {
-            m = Hover{a.f(0), a.f(1), a.f(2), a.f(3)};
-          }
-          return Done(a, m);
-        });
-    add("position", "X_M Y_M Z_M YAW_DEG", "absolute position and yaw (send_position_setpoint)",
-        [](Args& a) {
-          Position m;
-          if (a.count(4, 4, "X_M Y_M Z_M YAW_DEG")) m = Position{a.f(0), a.f(1), a.f(2), a.f(3)};
-          return Done(a, m);
-        });
-    add("full_state",
-        "X_M Y_M Z_M VX VY VZ AX AY AZ QX QY QZ QW ROLLRATE PITCHRATE YAWRATE (m, m/s, m/s^2, "
-        "rad/s)",
-        "full state, quantized as cflib does (send_full_state_setpoint)", [](Args& a) {
-          FullState m;
-          if (a.count(16, 16, "X Y Z VX VY VZ AX AY AZ QX QY QZ QW ROLLRATE PITCHRATE YAWRATE")) {
-            FullStateSi si;
-            for (std::size_t k = 0; k < 3; ++k) {
-              si.p_m[k] = a.d(k);
-              si.v_m_s[k] = a.d(3 + k);
-              si.a_m_s2[k] = a.d(6 + k);
-              si.omega_rad_s[k] = a.d(13 + k);
-            }
-            for (std::size_t k = 0; k < 4; ++k) si.q_xyzw[k] = a.d(9 + k);
-            if (a.ok()) {
-              const auto fs = MakeFullState(si);
-              if (fs) {
-                m = *fs;
-              } else {
-                a.codec(fs.error());
-              }
-            }
-          }
-          return Done(a, m);
-        });
-    add("manual", "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST [RATE_MODE]",
-        "manual setpoint, raw 16-bit thrust (type 11)", [](Args& a) {
-          Manual m;
-          if (a.count(4, 5, "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST [RATE_MODE]")) {
-            m.roll_deg = a.f(0);
-            m.pitch_deg = a.f(1);
-            m.yawrate_dps = a.f(2);
-            m.thrust = a.u16(3);
-            if (a.has(4)) m.rate_mode = a.boolean(4);
-          }
-          return Done(a, m);
-        });
-    add("notify_stop", "[REMAIN_VALID_MS]",
-        "hand control back to the high-level commander (send_notify_setpoint_stop)", [](Args& a) {
-          NotifySetpointStop m;
-          if (a.count(0, 1, "[REMAIN_VALID_MS]") && a.has(0)) m.remain_valid_ms = a.u32(0);
-          return Done(a, m);
-        });
-    add("rpyt", "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST",
-        "legacy roll/pitch/yaw-rate/thrust, port 3 (send_setpoint)", [](Args& a) {
-          Rpyt m;
-          if (a.count(4, 4, "ROLL_DEG PITCH_DEG YAWRATE_DPS THRUST")) {
-            m.roll_deg = a.f(0);
-            m.pitch_deg = a.f(1);
-            m.yawrate_dps = a.f(2);
-            m.thrust = a.u16(3);
-          }
-          return Done(a, m);
-        });
-    add("extpos", "X_M Y_M Z_M", "external position (send_extpos)", [](Args& a) {
-      ExtPos m;
-      if (a.count(3, 3, "X_M Y_M Z_M")) m = ExtPos{a.f(0), a.f(1), a.f(2)};
-      return Done(a, m);
-    });
-    add("extpose", "X_M Y_M Z_M QX QY QZ QW", "external pose (send_extpose)", [](Args& a) {
-      ExtPose m;
-      if (a.count(7, 7, "X_M Y_M Z_M QX QY QZ QW")) {
-        m = ExtPose{a.f(0), a.f(1), a.f(2), a.f(3), a.f(4), a.f(5), a.f(6)};
-      }
-      return Done(a, m);
-    });
-    add("packed_extpos", "ID X_M Y_M Z_M [ID X_M Y_M Z_M]... (1-4 vehicles)",
-        "packed positions for a broadcast, mm", [](Args& a) {
-          PackedExtPos m;
-          if (a.size() == 0 || a.size() % 4 != 0 || a.size() > 16) {
-            a.fail("expected 4, 8, 12 or 16 arguments (ID X_M Y_M Z_M per vehicle), got " +
-                   std::to_string(a.size()));
-          }
-          for (std::size_t k = 0; a.ok() && k + 3 < a.size(); k += 4) {
-            const std::uint8_t id = a.u8(k);
-            const double x = a.d(k + 1), y = a.d(k + 2), z = a.d(k + 3);
-            if (!a.ok()) break;
-            const auto item = MakePackedPositionItem(id, x, y, z);
-            if (!item) {
-              a.codec(item.error());
-              break;
-            }
-            (void)m.items.push_back(*item);
-          }
-          return Done(a, m);
-        });
-    add("packed_extpose", "ID X_M Y_M Z_M QX QY QZ QW [...] (1-2 vehicles)",
-        "packed poses for a broadcast, mm and compressed quaternion", [](Args& a) {
-          PackedExtPose m;
-          if (a.size() != 8 && a.size() != 16) {
-            a.fail("expected 8 or 16 arguments (ID X_M Y_M Z_M QX QY QZ QW per vehicle), got " +
-                   std::to_string(a.size()));
-          }
-          for (std::size_t k = 0; a.ok() && k + 7 < a.size(); k += 8) {
-            const std::uint8_t id = a.u8(k);
-            double v[7];
-            for (std::size_t j = 0; j < 7; ++j) v[j] = a.d(k + 1 + j);
-            if (!a.ok()) break;
-            const auto item = MakePackedPoseItem(id, v[0], v[1], v[2], v[3], v[4], v[5], v[6]);
-            if (!item) {
-              a.codec(item.error());
-              break;
-            }
-            (void)m.items.push_back(*item);
-          }
-          return Done(a, m);
-        });
-    add("emergency_stop", "", "motors off and locked (supervisor at protocol >= 12)", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, EmergencyStop{});
-    });
-    add("emergency_stop_watchdog", "", "feed the emergency-stop watchdog (every < 1000 ms)",
-        [](Args& a) {
-          a.count(0, 0, "none");
-          return Done(a, EmergencyStopWatchdog{});
-        });
-    add("arming_request", "ARM", "arm (1) or disarm (0) (send_arming_request)", [](Args& a) {
-      ArmingRequest m;
-      if (a.count(1, 1, "ARM")) m.arm = a.boolean(0);
-      return Done(a, m);
-    });
-    add("crash_recovery_request", "", "recover after a crash (send_crash_recovery_request)",
-        [](Args& a) {
-          a.count(0, 0, "none");
-          return Done(a, CrashRecoveryRequest{});
-        });
-    add("read_bitfield", "", "ask for the supervisor state bitfield", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, SupervisorStateRequest{});
-    });
-    add("takeoff", "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]",
-        "high-level take-off (takeoff)", [](Args& a) {
-          return ParseTakeoffLand<Takeoff>(a, "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]");
-        });
-    add("land", "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]", "high-level landing (land)",
-        [](Args& a) {
-          return ParseTakeoffLand<Land>(a, "HEIGHT_M DURATION_S [GROUP_MASK] [YAW_RAD|current]");
-        });
-    add("hl_stop", "[GROUP_MASK]", "high-level stop: motors off (stop)", [](Args& a) {
-      HlStop m;
-      if (a.count(0, 1, "[GROUP_MASK]") && a.has(0)) m.group_mask = a.u8(0);
-      return Done(a, m);
-    });
-    add("go_to", "X_M Y_M Z_M YAW_RAD DURATION_S [RELATIVE] [LINEAR] [GROUP_MASK]",
-        "high-level go-to (go_to)", [](Args& a) {
-          GoTo m;
-          if (a.count(5, 8, "X_M Y_M Z_M YAW_RAD DURATION_S [RELATIVE] [LINEAR] [GROUP_MASK]")) {
-            m.x_m = a.f(0);
-            m.y_m = a.f(1);
-            m.z_m = a.f(2);
-            m.yaw_rad = a.f(3);
-            m.duration_s = a.f(4);
-            if (a.has(5)) m.relative = a.boolean(5);
-            if (a.has(6)) m.linear = a.boolean(6);
-            if (a.has(7)) m.group_mask = a.u8(7);
-          }
-          return Done(a, m);
-        });
-    add("start_trajectory",
-        "TRAJECTORY_ID [TIME_SCALE] [RELATIVE_POSITION] [RELATIVE_YAW] [REVERSED] [GROUP_MASK]",
-        "run a defined trajectory (start_trajectory)", [](Args& a) {
-          StartTrajectory m;
-          if (a.count(1, 6,
-                      "TRAJECTORY_ID [TIME_SCALE] [RELATIVE_POSITION] [RELATIVE_YAW] "
-                      "[REVERSED] [GROUP_MASK]")) {
-            m.trajectory_id = a.u8(0);
-            if (a.has(1)) m.time_scale = a.f(1);
-            if (a.has(2)) m.relative_position = a.boolean(2);
-            if (a.has(3)) m.relative_yaw = a.boolean(3);
-            if (a.has(4)) m.reversed = a.boolean(4);
-            if (a.has(5)) m.group_mask = a.u8(5);
-          }
-          return Done(a, m);
-        });
-    add("define_trajectory", "TRAJECTORY_ID OFFSET_BYTES N_PIECES [TYPE]",
-        "define an uploaded trajectory (define_trajectory)", [](Args& a) {
-          DefineTrajectory m;
-          if (a.count(3, 4, "TRAJECTORY_ID OFFSET_BYTES N_PIECES [TYPE]")) {
-            m.trajectory_id = a.u8(0);
-            m.offset_bytes = a.u32(1);
-            m.n_pieces = a.u8(2);
-            if (a.has(3)) m.trajectory_type = a.u8(3);
-          }
-          return Done(a, m);
-        });
-    add("log_toc_info", "", "log TOC info request", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, LogTocInfoRequest{});
-    });
-    add("log_toc_item", "INDEX", "log TOC item request", [](Args& a) {
-      LogTocItemRequest m;
-      if (a.count(1, 1, "INDEX")) m.index = a.u16(0);
-      return Done(a, m);
-    });
-    add("log_reset", "", "delete every log block", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, LogReset{});
-    });
-    add("log_create_block", "BLOCK_ID TYPE:VAR_ID... (TYPE uint8..int32, float, fp16 or 0x77)",
-        "create a log block (LogConfig.create)",
-        [](Args& a) { return ParseBlock<LogCreateBlock>(a, "BLOCK_ID TYPE:VAR_ID..."); });
-    add("log_append_block", "BLOCK_ID TYPE:VAR_ID...", "append variables to a log block",
-        [](Args& a) { return ParseBlock<LogAppendBlock>(a, "BLOCK_ID TYPE:VAR_ID..."); });
-    add("log_start_block", "BLOCK_ID PERIOD_MS", "start a log block (sent as int(ms / 10))",
-        [](Args& a) {
-          LogStartBlock m;
-          if (a.count(2, 2, "BLOCK_ID PERIOD_MS")) {
-            m.block_id = a.u8(0);
-            const double ms = a.d(1);
-            const double period = std::trunc(ms / 10.0);  // cflib: int(period_in_ms / 10)
-            if (a.ok() && !(period > 0 && period < 255)) {
-              a.fail("PERIOD_MS must give 1..254 tens of ms (10..2549 ms), got '" + a.word(1) +
-                     "'");
-            }
-            if (a.ok()) m.period_10ms = static_cast<std::uint8_t>(period);
-          }
-          return Done(a, m);
-        });
-    add("log_stop_block", "BLOCK_ID", "stop a log block", [](Args& a) {
-      LogStopBlock m;
-      if (a.count(1, 1, "BLOCK_ID")) m.block_id = a.u8(0);
-      return Done(a, m);
-    });
-    add("log_delete_block", "BLOCK_ID", "delete a log block", [](Args& a) {
-      LogDeleteBlock m;
-      if (a.count(1, 1, "BLOCK_ID")) m.block_id = a.u8(0);
-      return Done(a, m);
-    });
-    add("param_toc_info", "", "param TOC info request", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, ParamTocInfoRequest{});
-    });
-    add("param_toc_item", "INDEX", "param TOC item request", [](Args& a) {
-      ParamTocItemRequest m;
-      if (a.count(1, 1, "INDEX")) m.index = a.u16(0);
-      return Done(a, m);
-    });
-    add("param_read", "ID", "read a param by TOC id", [](Args& a) {
-      ParamReadRequest m;
-      if (a.count(1, 1, "ID")) m.id = a.u16(0);
-      return Done(a, m);
-    });
-    add("param_write", "ID TYPE VALUE", "write a param by TOC id (set_value)", [](Args& a) {
-      ParamWriteRequest m;
-      if (a.count(3, 3, "ID TYPE VALUE")) {
-        m.id = a.u16(0);
-        ParamType type{};
-        if (!ParseParamType(a.word(1), &type)) {
-          a.fail("TYPE '" + a.word(1) + "' is not int8..int64, uint8..uint64, float or double");
-        } else if (a.ok()) {
-          m.value = ParseParamValue(a, type, 2);
-        }
-      }
-      return Done(a, m);
-    });
-    add("param_set_by_name", "GROUP.NAME TYPE VALUE",
-        "set a param without the TOC (e.g. stabilizer.controller uint8 5)", [](Args& a) {
-          ParamSetByName m;
-          if (a.count(3, 3, "GROUP.NAME TYPE VALUE")) {
-            const std::string& full = a.word(0);
-            const auto dot = full.find('.');
-            if (dot == std::string::npos ||
-                !Name::Make(std::string_view(full).substr(0, dot), &m.group) ||
-                !Name::Make(std::string_view(full).substr(dot + 1), &m.name)) {
-              a.fail("'" + full + "' is not GROUP.NAME (printable, 1..26 characters each)");
-            }
-            if (a.ok() && !ParseParamType(a.word(1), &m.type)) {
-              a.fail("TYPE '" + a.word(1) + "' is not int8..int64, uint8..uint64, float or double");
-            }
-            if (a.ok()) m.value = ParseParamValue(a, m.type, 2);
-          }
-          return Done(a, m);
-        });
-    add("protocol_version", "", "ask for the CRTP protocol version (platform port 13)",
-        [](Args& a) {
-          a.count(0, 0, "none");
-          return Done(a, ProtocolVersionRequest{});
-        });
-    add("null", "", "null packet (idle poll)", [](Args& a) {
-      a.count(0, 0, "none");
-      return Done(a, NullPacket{});
-    });
-    add("safelink", "[ENABLE]", "radio side channel FF 05 01 turning safelink on", [](Args& a) {
-      SafelinkEnable m;
-      if (a.count(0, 1, "[ENABLE]") && a.has(0)) m.enable = a.boolean(0);
-      return Done(a, m);
-    });
+    AddCommanderEntries(add);
+    AddLocalizationEntries(add);
+    AddSupervisorEntries(add);
+    AddHighLevelEntries(add);
+    AddLogEntries(add);
+    AddParamEntries(add);
+    AddLinkEntries(add);
     return t;
   }();
   return table;
