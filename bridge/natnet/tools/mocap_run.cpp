@@ -166,7 +166,7 @@ std::optional<int> CheckOptions(const RunOptions& o, natnet::RouterOptions* rout
                    "\" is not MAJOR.MINOR[.BUILD[.REVISION]]");
     if (natnet::LayoutFor(v) == natnet::FrameLayout::kUnsupported)
       return Usage("--natnet-version " + o.natnet_version +
-                   " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see natnet.md)");
+                   " is not supported (3.0, 3.1, 4.0 and 4.1+ are; see docs/natnet.md)");
     *version = v;
   }
   if (!replay && !*version && o.server_ip.empty())
@@ -292,7 +292,7 @@ void TakeServerInfo(const RunOptions& o, const natnet::ServerInfo& server, LiveS
     version = server.natnet_version;
   else
     std::fprintf(stderr,
-                 "sblimp-mocap run: warning: server streams NatNet %s, which natnet.md "
+                 "sblimp-mocap run: warning: server streams NatNet %s, which docs/natnet.md "
                  "does not describe; its frames are %s\n",
                  natnet::FormatVersion(server.natnet_version).c_str(),
                  version ? "decoded with --natnet-version" : "not decoded");
