@@ -13,148 +13,11 @@
 #include <vector>
 
 #include "sblimp/common/json_string.h"
+#include "sblimp/report/json.h"
 #include "sblimp/report/report.h"
 
 namespace sblimp::report {
 namespace {
-
-// The smallest JSON reader that is still a parser: the sim summary is ours
-// and simple, but a reader that skips what it does not know keeps working
-// when the sim adds fields. Numbers keep their text so 64-bit integers
-// (seed) are read exactly.
-struct Json {
-  enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
-  std::string text;  // number text or string value
-  bool boolean = false;
-  std::vector<Json> items;
-  std::map<std::string, Json> members;
-
-  const Json* Get(const std::string& key) const {
-    const auto it = members.find(key);
-    return it == members.end() ? nullptr : &it->second;
-  }
-};
-
-class JsonParser {
- public:
-  explicit JsonParser(const std::string& s) : s_(s) {}
-  Json ParseDocument() {
-    Json v = Value(0);
-    Space();
-    if (i_ != s_.size()) Fail("trailing characters");
-    return v;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw ReportError("JSON: " + what + " at offset " + std::to_string(i_));
-  }
-  void Space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\r' || s_[i_] == '\t')) ++i_;
-  }
-  bool Eat(char c) {
-    Space();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  void Expect(char c) {
-    if (!Eat(c)) Fail(std::string("expected '") + c + "'");
-  }
-  std::string String() {
-    Expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (c == '\\') {
-        if (i_ >= s_.size()) Fail("bad escape");
-        c = s_[i_++];
-        switch (c) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
-          case 'u':  // kept as written: the summary has no such text
-            out += "\\u";
-            break;
-          default: out += c;
-        }
-      } else {
-        out += c;
-      }
-    }
-    if (i_ >= s_.size()) Fail("unterminated string");
-    ++i_;
-    return out;
-  }
-  Json Value(int depth) {
-    if (depth > 32) Fail("nested too deep");
-    Space();
-    if (i_ >= s_.size()) Fail("unexpected end");
-    Json v;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.kind = Json::Kind::kObject;
-      if (Eat('}')) return v;
-      do {
-        Space();
-        std::string key = String();
-        Expect(':');
-        v.members[key] = Value(depth + 1);
-      } while (Eat(','));
-      Expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.kind = Json::Kind::kArray;
-      if (Eat(']')) return v;
-      do v.items.push_back(Value(depth + 1));
-      while (Eat(','));
-      Expect(']');
-    } else if (c == '"') {
-      v.kind = Json::Kind::kString;
-      v.text = String();
-    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
-      v.kind = Json::Kind::kBool;
-      v.boolean = s_[i_] == 't';
-      i_ += v.boolean ? 4 : 5;
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else {
-      const std::size_t start = i_;
-      while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '-' ||
-                                s_[i_] == '+' || s_[i_] == '.' || s_[i_] == 'e' || s_[i_] == 'E'))
-        ++i_;
-      if (i_ == start) Fail("unexpected character");
-      v.kind = Json::Kind::kNumber;
-      v.text = s_.substr(start, i_ - start);
-    }
-    return v;
-  }
-
-  const std::string& s_;
-  std::size_t i_ = 0;
-};
-
-void ReadNumber(const Json& o, const char* key, double& out) {
-  const Json* v = o.Get(key);
-  if (v != nullptr && v->kind == Json::Kind::kNumber) out = std::strtod(v->text.c_str(), nullptr);
-}
-void ReadNumber(const Json& o, const char* key, std::int64_t& out) {
-  const Json* v = o.Get(key);
-  if (v != nullptr && v->kind == Json::Kind::kNumber) out = std::strtoll(v->text.c_str(), nullptr, 10);
-}
-void ReadNumber(const Json& o, const char* key, std::uint64_t& out) {
-  const Json* v = o.Get(key);
-  if (v != nullptr && v->kind == Json::Kind::kNumber) out = std::strtoull(v->text.c_str(), nullptr, 10);
-}
-void ReadString(const Json& o, const char* key, std::string& out) {
-  const Json* v = o.Get(key);
-  if (v != nullptr && v->kind == Json::Kind::kString) out = v->text;
-}
 
 // Numbers for people: NaN (nothing measured) as "-".
 std::string Fixed(double x, int precision) {
@@ -215,23 +78,6 @@ std::string JsonList(const std::vector<std::string>& items) {
   std::string out = "[";
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + common::JsonQuoted(items[i]);
   return out + "]";
-}
-
-// A whole file parsed as one JSON object; ReportError names the file.
-Json ReadJsonObject(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReportError("cannot read " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
-  Json doc;
-  try {
-    doc = JsonParser(s).ParseDocument();
-  } catch (const ReportError& e) {
-    throw ReportError(path + ": " + e.what());
-  }
-  if (doc.kind != Json::Kind::kObject) throw ReportError(path + ": not a JSON object");
-  return doc;
 }
 
 }  // namespace
@@ -324,8 +170,10 @@ std::string LaunchJson(const LaunchRecord& launch) {
   return o.str();
 }
 
-std::string SummaryTable(const RunScore& score) {
-  std::ostringstream o;
+namespace {
+
+// The run in two lines: vehicles, time scored, the world's summary.
+void AppendRunHeader(std::ostringstream& o, const RunScore& score) {
   o << "sblimp-report: " << score.vehicles.size() << " vehicle" << (score.vehicles.size() == 1 ? "" : "s")
     << ", " << Fixed(score.sim_time_s, 2) << " s of ground truth, first " << Fixed(score.settle_s, 1)
     << " s skipped\n";
@@ -337,7 +185,22 @@ std::string SummaryTable(const RunScore& score) {
       << "x real time), missed ticks " << s.missed_ticks << ", contacts " << s.contacts
       << "\n  ground truth digest " << (s.truth_digest.empty() ? "-" : s.truth_digest) << "\n";
   }
-  o << "\n";
+}
+
+// One word for the worst thing that happened to the vehicle (the
+// timeline table has the times): a lost or stopped blimp's errors cover
+// only the time its agent flew it.
+std::string Flag(const VehicleTimeline& t) {
+  if (!std::isnan(t.watchdog_stop_s)) return "STOPPED";
+  if (!std::isnan(t.latched_s)) return "LATCHED";
+  if (!std::isnan(t.agent_lost_s)) return std::isnan(t.agent_back_s) ? "LOST" : "back";
+  if (!std::isnan(t.watchdog_hold_s)) return "held";
+  if (t.lost_samples > 0) return "gaps";
+  return "ok";
+}
+
+// The score table: one row per vehicle, and totals when there are several.
+void AppendScoreTable(std::ostringstream& o, const RunScore& score) {
   struct Col {
     const char* top;
     const char* bottom;
@@ -355,17 +218,6 @@ std::string SummaryTable(const RunScore& score) {
   };
   header(true);
   header(false);
-  // One word for the worst thing that happened to the vehicle (the
-  // timeline table below has the times): a lost or stopped blimp's errors
-  // cover only the time its agent flew it.
-  auto flag = [](const VehicleTimeline& t) -> std::string {
-    if (!std::isnan(t.watchdog_stop_s)) return "STOPPED";
-    if (!std::isnan(t.latched_s)) return "LATCHED";
-    if (!std::isnan(t.agent_lost_s)) return std::isnan(t.agent_back_s) ? "LOST" : "back";
-    if (!std::isnan(t.watchdog_hold_s)) return "held";
-    if (t.lost_samples > 0) return "gaps";
-    return "ok";
-  };
   auto row = [&](const std::string& name, const VehicleScore& v, bool is_total) {
     const std::vector<std::string> cells = {
         name,
@@ -379,7 +231,7 @@ std::string SummaryTable(const RunScore& score) {
         Fixed(v.saturation_share * 100.0, 2),
         std::to_string(v.contacts),
         Fixed(v.duration_s, 2),
-        is_total ? "" : flag(v.timeline)};
+        is_total ? "" : Flag(v.timeline)};
     for (std::size_t i = 0; i < cols.size(); ++i)
       o << (i ? "  " : "") << std::setw(cols[i].width) << cells[i];
     o << "\n";
@@ -392,6 +244,10 @@ std::string SummaryTable(const RunScore& score) {
     row("all", Totals(score), true);
   }
   if (score.vehicles.empty()) o << "  (no vehicle in the recording)\n";
+}
+
+// When something happened to a vehicle: the times of each event.
+void AppendTimelines(std::ostringstream& o, const RunScore& score) {
   bool any_flag = false;
   for (const VehicleScore& v : score.vehicles) any_flag = any_flag || v.timeline.flagged();
   if (any_flag) {
@@ -409,6 +265,10 @@ std::string SummaryTable(const RunScore& score) {
       o << line;
     }
   }
+}
+
+// Refused inputs, recording gaps, recorder outages.
+void AppendLosses(std::ostringstream& o, const RunScore& score) {
   bool any_refusal = false;
   for (const VehicleScore& v : score.vehicles) any_refusal = any_refusal || !v.timeline.rejections.empty();
   if (any_refusal) {
@@ -430,6 +290,17 @@ std::string SummaryTable(const RunScore& score) {
   if (score.outages > 0)
     o << "\nrecorder restarted " << score.outages << " time" << (score.outages == 1 ? "" : "s")
       << ": " << Fixed(score.outage_s, 2) << " s of wall time not recorded\n";
+}
+
+}  // namespace
+
+std::string SummaryTable(const RunScore& score) {
+  std::ostringstream o;
+  AppendRunHeader(o, score);
+  o << "\n";
+  AppendScoreTable(o, score);
+  AppendTimelines(o, score);
+  AppendLosses(o, score);
   return o.str();
 }
 
