@@ -211,6 +211,132 @@ const VehicleEntry* SwarmConfig::Find(std::uint16_t id) const {
   return nullptr;
 }
 
+namespace {
+
+void ReadGeofence(StrictMap fence, SwarmConfig* c) {
+  c->geofence_min_W_m = fence.Vector("min_W_m");
+  c->geofence_max_W_m = fence.Vector("max_W_m");
+  if (!(c->geofence_min_W_m.array() < c->geofence_max_W_m.array()).all())
+    fence.Fail(fence.node(), fence.Key("max_W_m"), "must be above min_W_m on every axis");
+  fence.Finish();
+}
+
+void ReadVerdict(StrictMap t, SwarmConfig* c) {
+  c->verdict.missed_ticks_max = IntegerOf(t, "missed_ticks_max", 0, 1000000000, 0);
+  c->verdict.lost_samples_max = IntegerOf(t, "lost_samples_max", 0, 1000000000, 0);
+  c->verdict.recorder_restarts_max = IntegerOf(t, "recorder_restarts_max", 0, 100, 0);
+  t.Finish();
+}
+
+std::map<std::string, Layer> ReadTypes(StrictMap t) {
+  std::map<std::string, Layer> types;
+  for (const auto& item : t.node()) {
+    StrictMap m = t.Map(item.first.Scalar());
+    types[item.first.Scalar()] = ReadLayer(m);
+    m.Finish();
+  }
+  t.Finish();
+  return types;
+}
+
+void ReadStart(StrictMap start, VehicleEntry* v) {
+  if (const YAML::Node p = start.node()["p_W_m"]; p && p.Mark().line >= 0) {
+    v->start_line = p.Mark().line + 1;
+    v->start_column = p.Mark().column + 1;
+  }
+  v->start_p_W_m = start.Vector("p_W_m");
+  v->start_yaw_rad = start.Number("yaw_deg", -360, 360, 0.0) * core::kDegToRad;
+  start.Finish();
+}
+
+void ReadLiftLoss(StrictMap loss, VehicleEntry* v) {
+  v->lift_loss_at_s = loss.Number("at_s", 0, 1e6);
+  v->lift_loss_g = loss.Number("mass_g", 0, 100);  // a leak loses lift; it never adds any
+  loss.Finish();
+}
+
+// What the vehicle is, from its hardware block: a real Crazyflie at its
+// address, or a virtual one (udp:// only) that sblimp-sim serves.
+void ReadHardware(StrictMap hw, VehicleEntry* v) {
+  const std::string uri_text = hw.Text("uri");
+  if (uri_text.rfind("radio://", 0) != 0 && uri_text.rfind("udp://", 0) != 0)
+    hw.Fail(hw.node()["uri"], hw.Key("uri"), "must be a radio:// or udp:// URI");
+  const address::UriResult uri = address::ParseUri(uri_text);
+  if (!uri.ok) hw.Fail(hw.node()["uri"], hw.Key("uri"), uri.error);
+  HardwareLink& h = v->hardware;
+  v->kind = RealCrazyflie{uri.uri};
+  if (hw.Has("virtual")) {
+    const YAML::Node node = hw.Take("virtual");
+    const auto* udp = std::get_if<address::UdpUri>(&uri.uri);
+    bool is_virtual = false;
+    if (node.IsScalar() && node.Scalar() == "firmware") {
+      if (udp == nullptr) hw.Fail(node, hw.Key("virtual"), "firmware in the loop needs a udp:// uri");
+      // Declared (FirmwareInTheLoop) so every process already switches
+      // over it; there is no backend for it yet.
+      hw.Fail(node, hw.Key("virtual"),
+              "the real firmware in the loop (virtual: firmware) is not yet supported");
+    }
+    if (!YAML::convert<bool>::decode(node, is_virtual))
+      hw.Fail(node, hw.Key("virtual"), "must be true or false");
+    if (is_virtual && udp == nullptr)
+      hw.Fail(node, hw.Key("virtual"), "a virtual Crazyflie needs a udp:// uri");
+    if (is_virtual) v->kind = VirtualCrazyflie{*udp};
+  }
+  h.setpoint = hw.Choice("setpoint", {"velocity_world", "full_state"}, "velocity_world") ==
+                       "full_state"
+                   ? HardwareLink::Setpoint::kFullState
+                   : HardwareLink::Setpoint::kVelocityWorld;
+  h.mocap = hw.Choice("mocap", {"extpose", "packed"}, "extpose") == "packed"
+                ? HardwareLink::MocapRoute::kPacked
+                : HardwareLink::MocapRoute::kExtPose;
+  h.controller = IntegerOf(hw, "controller", -1, 255, -1);
+  h.rigid_body = IntegerOf(hw, "rigid_body", 1, 65535, v->id == 0 ? 1 : v->id);
+  hw.Finish();
+}
+
+// One entry of `vehicles:`, its layers applied in order (all, its type,
+// its own), then checked.
+VehicleEntry ReadVehicle(StrictMap& m, const YAML::Node& node, const Layer& all,
+                         const std::map<std::string, Layer>& types, const SwarmConfig& c,
+                         const std::string& source, std::set<int>* ids) {
+  VehicleEntry v;
+  v.line = node.Mark().line + 1;
+  const YAML::Node id_node = m.node()["id"];
+  v.id = static_cast<std::uint16_t>(m.Number("id", 0, 65535));
+  if (std::floor(id_node.as<double>()) != id_node.as<double>())
+    m.Fail(id_node, m.Key("id"), "must be a whole number");
+  if (!ids->insert(v.id).second) m.Fail(id_node, m.Key("id"), "is used by another vehicle");
+  Apply(all, &v);
+  if (m.Has("type")) {
+    v.type = m.Text("type");
+    const auto it = types.find(v.type);
+    if (it == types.end()) m.Fail(m.node()["type"], m.Key("type"), "unknown type '" + v.type + "'");
+    Apply(it->second, &v);
+  }
+  Apply(ReadLayer(m), &v);
+  ReadStart(m.Map("start"), &v);
+  if (m.Has("mission")) {
+    core::GeofenceParams fence;
+    fence.min_W_m = c.geofence_min_W_m;
+    fence.max_W_m = c.geofence_max_W_m;
+    ReadMission(m.Take("mission"), m.Key("mission"), source, fence, &v);
+  } else {
+    v.mission = core::HoverSpec{v.start_p_W_m, v.start_yaw_rad};
+  }
+  if (m.Has("lift_loss")) ReadLiftLoss(m.Map("lift_loss"), &v);
+  if (m.Has("hardware")) ReadHardware(m.Map("hardware"), &v);
+  for (const auto* params : {&v.true_params, &v.believed_params}) {
+    const auto errors = core::Validate(*params);
+    if (!errors.empty())
+      m.Fail(m.node(), m.Key(params == &v.true_params ? "true" : "believed"),
+             core::Describe(errors));
+  }
+  m.Finish();
+  return v;
+}
+
+}  // namespace
+
 SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
                              const std::string& base_dir) {
   const YAML::Node root = ParseYaml(text, source);
@@ -220,27 +346,14 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
   c.source = source;
   const std::string world = top.Text("world");
   c.world_path = (std::filesystem::path(base_dir) / world).lexically_normal().string();
-  {
-    StrictMap fence = top.Map("geofence");
-    c.geofence_min_W_m = fence.Vector("min_W_m");
-    c.geofence_max_W_m = fence.Vector("max_W_m");
-    if (!(c.geofence_min_W_m.array() < c.geofence_max_W_m.array()).all())
-      fence.Fail(fence.node(), fence.Key("max_W_m"), "must be above min_W_m on every axis");
-    fence.Finish();
-  }
+  ReadGeofence(top.Map("geofence"), &c);
   if (top.Has("recorder")) {
     StrictMap r = top.Map("recorder");
     c.recorder_restart_on_failure =
         r.Choice("restart", {"never", "on-failure"}, "on-failure") == "on-failure";
     r.Finish();
   }
-  if (top.Has("verdict")) {
-    StrictMap t = top.Map("verdict");
-    c.verdict.missed_ticks_max = IntegerOf(t, "missed_ticks_max", 0, 1000000000, 0);
-    c.verdict.lost_samples_max = IntegerOf(t, "lost_samples_max", 0, 1000000000, 0);
-    c.verdict.recorder_restarts_max = IntegerOf(t, "recorder_restarts_max", 0, 100, 0);
-    t.Finish();
-  }
+  if (top.Has("verdict")) ReadVerdict(top.Map("verdict"), &c);
   Layer all;
   if (top.Has("all")) {
     StrictMap m = top.Map("all");
@@ -248,105 +361,14 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
     m.Finish();
   }
   std::map<std::string, Layer> types;
-  if (top.Has("types")) {
-    StrictMap t = top.Map("types");
-    for (const auto& item : t.node()) {
-      StrictMap m = t.Map(item.first.Scalar());
-      types[item.first.Scalar()] = ReadLayer(m);
-      m.Finish();
-    }
-    t.Finish();
-  }
+  if (top.Has("types")) types = ReadTypes(top.Map("types"));
   const YAML::Node list = top.Take("vehicles");
   if (!list.IsSequence() || list.size() == 0)
     top.Fail(list, "vehicles", "must be a list of one or more vehicles");
   std::set<int> ids;
   for (std::size_t i = 0; i < list.size(); ++i) {
     StrictMap m(list[i], "vehicles[" + std::to_string(i) + "]", source);
-    VehicleEntry v;
-    v.line = list[i].Mark().line + 1;
-    const YAML::Node id_node = m.node()["id"];
-    v.id = static_cast<std::uint16_t>(m.Number("id", 0, 65535));
-    if (std::floor(id_node.as<double>()) != id_node.as<double>())
-      m.Fail(id_node, m.Key("id"), "must be a whole number");
-    if (!ids.insert(v.id).second) m.Fail(id_node, m.Key("id"), "is used by another vehicle");
-    Apply(all, &v);
-    if (m.Has("type")) {
-      v.type = m.Text("type");
-      const auto it = types.find(v.type);
-      if (it == types.end()) m.Fail(m.node()["type"], m.Key("type"), "unknown type '" + v.type + "'");
-      Apply(it->second, &v);
-    }
-    Apply(ReadLayer(m), &v);
-    {
-      StrictMap start = m.Map("start");
-      if (const YAML::Node p = start.node()["p_W_m"]; p && p.Mark().line >= 0) {
-        v.start_line = p.Mark().line + 1;
-        v.start_column = p.Mark().column + 1;
-      }
-      v.start_p_W_m = start.Vector("p_W_m");
-      v.start_yaw_rad = start.Number("yaw_deg", -360, 360, 0.0) * core::kDegToRad;
-      start.Finish();
-    }
-    if (m.Has("mission")) {
-      core::GeofenceParams fence;
-      fence.min_W_m = c.geofence_min_W_m;
-      fence.max_W_m = c.geofence_max_W_m;
-      ReadMission(m.Take("mission"), m.Key("mission"), source, fence, &v);
-    } else {
-      v.mission = core::HoverSpec{v.start_p_W_m, v.start_yaw_rad};
-    }
-    if (m.Has("lift_loss")) {
-      StrictMap loss = m.Map("lift_loss");
-      v.lift_loss_at_s = loss.Number("at_s", 0, 1e6);
-      v.lift_loss_g = loss.Number("mass_g", 0, 100);  // a leak loses lift; it never adds any
-      loss.Finish();
-    }
-    if (m.Has("hardware")) {
-      StrictMap hw = m.Map("hardware");
-      const std::string uri_text = hw.Text("uri");
-      if (uri_text.rfind("radio://", 0) != 0 && uri_text.rfind("udp://", 0) != 0)
-        hw.Fail(hw.node()["uri"], hw.Key("uri"), "must be a radio:// or udp:// URI");
-      const address::UriResult uri = address::ParseUri(uri_text);
-      if (!uri.ok) hw.Fail(hw.node()["uri"], hw.Key("uri"), uri.error);
-      HardwareLink& h = v.hardware;
-      v.kind = RealCrazyflie{uri.uri};
-      if (hw.Has("virtual")) {
-        const YAML::Node node = hw.Take("virtual");
-        const auto* udp = std::get_if<address::UdpUri>(&uri.uri);
-        bool is_virtual = false;
-        if (node.IsScalar() && node.Scalar() == "firmware") {
-          if (udp == nullptr) hw.Fail(node, hw.Key("virtual"), "firmware in the loop needs a udp:// uri");
-          // Declared (FirmwareInTheLoop) so every process already switches
-          // over it; there is no backend for it yet.
-          hw.Fail(node, hw.Key("virtual"),
-                  "the real firmware in the loop (virtual: firmware) is not yet supported");
-        }
-        if (!YAML::convert<bool>::decode(node, is_virtual))
-          hw.Fail(node, hw.Key("virtual"), "must be true or false");
-        if (is_virtual && udp == nullptr)
-          hw.Fail(node, hw.Key("virtual"), "a virtual Crazyflie needs a udp:// uri");
-        if (is_virtual) v.kind = VirtualCrazyflie{*udp};
-      }
-      h.setpoint = hw.Choice("setpoint", {"velocity_world", "full_state"}, "velocity_world") ==
-                           "full_state"
-                       ? HardwareLink::Setpoint::kFullState
-                       : HardwareLink::Setpoint::kVelocityWorld;
-      h.mocap = hw.Choice("mocap", {"extpose", "packed"}, "extpose") == "packed"
-                    ? HardwareLink::MocapRoute::kPacked
-                    : HardwareLink::MocapRoute::kExtPose;
-      h.controller = IntegerOf(hw, "controller", -1, 255, -1);
-      h.rigid_body = IntegerOf(hw, "rigid_body", 1, 65535, v.id == 0 ? 1 : v.id);
-      hw.Finish();
-    }
-    for (const auto* params : {&v.true_params, &v.believed_params}) {
-      const auto errors = core::Validate(*params);
-      if (!errors.empty())
-        m.Fail(m.node(), m.Key(params == &v.true_params ? "true" : "believed"),
-               core::Describe(errors));
-    }
-    m.Finish();
-    c.vehicles.push_back(std::move(v));
+    c.vehicles.push_back(ReadVehicle(m, list[i], all, types, c, source, &ids));
   }
   top.Finish();
   return c;

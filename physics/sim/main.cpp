@@ -31,6 +31,51 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void OnSignal(int) { g_stop.store(true); }
 
+using namespace sblimp;
+
+// The world's run once its files are loaded: the DDS shell, its firmware,
+// the summary. Returns the exit code (1 a failure, 2 bad input or a taken
+// domain).
+int RunWorld(const config::SwarmConfig& swarm, const physics::WorldConfig& world,
+             const sim::SimNodeOptions& options, std::uint64_t seed, int domain,
+             std::int64_t end_ns, const std::string& summary_path) {
+  try {
+    physics::Simulation simulation(world, physics::SimulatedBlimps(swarm), seed);
+    dds::Participant participant(static_cast<dds_domainid_t>(domain));
+    sim::WorldGuard guard(participant, g_stop);  // before any writer of the world's
+    sim::SimNode node(participant, simulation, options);
+    // Firmware the world hosts (virtual Crazyflies), each behind the seam.
+    const std::vector<firmware::HostedFirmware> firmware = firmware::VirtualCrazyflies(swarm, world);
+    for (const firmware::HostedFirmware& f : firmware) node.AttachFirmware(f.vehicle_id, f.firmware);
+    spdlog::info("sblimp-sim: world {}, {} blimps ({} virtual Crazyflies), {} mode, domain {}, "
+                 "seed {}", world.name, simulation.num_vehicles(), firmware.size(),
+                 sim::ToString(options.mode), domain, simulation.seed());
+    guard.Watch(&g_stop);
+    const sim::SimRunSummary summary = node.Run(end_ns, g_stop);
+    if (const std::string conflict = guard.conflict(); !conflict.empty())
+      throw dds::DomainConflict(conflict);  // stopped for an older run: no summary
+    std::cout << summary.Text() << std::flush;
+    if (!summary_path.empty()) {
+      std::ofstream out(summary_path);
+      out << summary.Json();
+      if (!out) {
+        std::cerr << "sblimp-sim: cannot write " << summary_path << "\n";
+        return 1;
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "sblimp-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const dds::DomainConflict& e) {
+    std::cerr << "sblimp-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sblimp-sim: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,42 +147,9 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  try {
-    physics::Simulation simulation(world, physics::SimulatedBlimps(swarm),
-                                   seed_given ? seed : world.seed);
-    dds::Participant participant(static_cast<dds_domainid_t>(domain));
-    sim::WorldGuard guard(participant, g_stop);  // before any writer of the world's
-    sim::SimNode node(participant, simulation, options);
-    // Firmware the world hosts (virtual Crazyflies), each behind the seam.
-    const std::vector<firmware::HostedFirmware> firmware = firmware::VirtualCrazyflies(swarm, world);
-    for (const firmware::HostedFirmware& f : firmware) node.AttachFirmware(f.vehicle_id, f.firmware);
-    spdlog::info("sblimp-sim: world {}, {} blimps ({} virtual Crazyflies), {} mode, domain {}, "
-                 "seed {}", world.name, simulation.num_vehicles(), firmware.size(),
-                 sim::ToString(options.mode), domain, simulation.seed());
-    const std::int64_t end_ns =
-        duration_s < 0 ? -1 : static_cast<std::int64_t>(std::llround(duration_s * 1e9));
-    guard.Watch(&g_stop);
-    const sim::SimRunSummary summary = node.Run(end_ns, g_stop);
-    if (const std::string conflict = guard.conflict(); !conflict.empty())
-      throw dds::DomainConflict(conflict);  // stopped for an older run: no summary
-    std::cout << summary.Text() << std::flush;
-    if (!summary_path.empty()) {
-      std::ofstream out(summary_path);
-      out << summary.Json();
-      if (!out) {
-        std::cerr << "sblimp-sim: cannot write " << summary_path << "\n";
-        return 1;
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "sblimp-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const dds::DomainConflict& e) {
-    std::cerr << "sblimp-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "sblimp-sim: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  const std::int64_t end_ns =
+      duration_s < 0 ? -1 : static_cast<std::int64_t>(std::llround(duration_s * 1e9));
+  return RunWorld(swarm, world, options, seed_given ? seed : world.seed, domain, end_ns,
+                  summary_path);
 }
+

@@ -42,6 +42,8 @@ RecordDb::RecordDb(const std::string& path) {
     db_ = nullptr;
     throw RecordError(message);
   }
+  // The recorder may hold a write lock for a moment (its start, its end).
+  sqlite3_busy_timeout(db_, kBusyTimeout_ms);
   // Fails here, not at the first query, when the file is no recording
   // (an SQLite file without our meta table, or no SQLite file at all:
   // then the query itself throws). Either way the handle is closed.

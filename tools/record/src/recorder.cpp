@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sblimp/dds/dds.h"
+#include "sblimp/record/record_db.h"
 #include "sblimp/record/sample_fields.h"
 #include "sblimp/record/sample_json.h"
 #include "sqlite_util.h"
@@ -354,6 +355,11 @@ Recorder::Recorder(RecorderOptions options) : impl_(std::make_unique<Impl>()) {
   m.db.Open(m.options.out_path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   sqlite3* db = m.db.get();
   m.ctx.db = db;
+  // A reader that opens the file while the recorder starts (sblimp-report,
+  // a test, a user's sqlite3) holds a lock for a moment: wait for it rather
+  // than fail ("database is locked" on the journal switch below cost a
+  // recorder restart).
+  sqlite3_busy_timeout(db, kBusyTimeout_ms);
   // WAL + synchronous NORMAL: a commit is an append, no fsync per batch.
   Exec(db, "PRAGMA journal_mode=WAL");
   Exec(db, "PRAGMA synchronous=NORMAL");

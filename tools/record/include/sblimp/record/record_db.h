@@ -16,6 +16,10 @@ struct sqlite3;
 
 namespace sblimp::record {
 
+/// [ms] How long a connection to a recording waits for another's lock (the
+/// recorder's start and end, a reader opening the file) before it fails.
+inline constexpr int kBusyTimeout_ms = 5000;
+
 struct GapRow {
   std::string topic;                     ///< table name, e.g. "MocapPose"
   std::optional<std::uint16_t> vehicle;  ///< none for unkeyed topics
