@@ -25,18 +25,18 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 get_filename_component(SBLIMP_ROOT ${CMAKE_CURRENT_LIST_DIR}/../../.. ABSOLUTE)
 # Every source of the libraries the loaders stand on (core, config, physics)
-# and the URI parser the swarm loader calls, globbed so a file added to one
+# and the address grammar the swarm loader calls, globbed so a file added to one
 # of them is fuzzed without editing this list. yaml-cpp and Bullet are the
 # system's (not instrumented: coverage guides through our code only).
 file(GLOB loader_sources CONFIGURE_DEPENDS
-  ${SBLIMP_ROOT}/core/src/*.cpp ${SBLIMP_ROOT}/config/src/*.cpp ${SBLIMP_ROOT}/physics/src/*.cpp)
-list(APPEND loader_sources ${SBLIMP_ROOT}/bridge/link/src/uri.cpp)
+  ${SBLIMP_ROOT}/core/src/*.cpp ${SBLIMP_ROOT}/config/src/*.cpp ${SBLIMP_ROOT}/physics/src/*.cpp
+  ${SBLIMP_ROOT}/address/src/*.cpp)
 
 set(sanitizers -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 add_library(sblimp_loaders_fuzz STATIC ${loader_sources})
 target_include_directories(sblimp_loaders_fuzz PUBLIC
   ${SBLIMP_ROOT}/core/include ${SBLIMP_ROOT}/config/include ${SBLIMP_ROOT}/physics/include
-  ${SBLIMP_ROOT}/bridge/link/include ${SBLIMP_ROOT}/bridge/crtp/include)
+  ${SBLIMP_ROOT}/address/include)
 target_include_directories(sblimp_loaders_fuzz SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(sblimp_loaders_fuzz PUBLIC Eigen3::Eigen yaml-cpp PkgConfig::BULLET)
 target_compile_options(sblimp_loaders_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined
