@@ -96,34 +96,26 @@ void FlightComputer::Land() {
   landing_ = stopping_ = false;
 }
 
+bool FlightComputer::StartEnding(const TrajectorySpec& spec, std::int64_t now_ns) {
+  if (SetMission(spec, now_ns)) return true;
+  Land();
+  return false;
+}
+
 void FlightComputer::LandAt(double x_W_m, double y_W_m, std::int64_t now_ns) {
   const GeofenceParams& fence = params_.geofence;
-  const Eigen::Vector3d here = last_has_estimate_ ? last_estimate_p_W_m_ : last_reference_p_W_m_;
   const Eigen::Vector3d target(x_W_m, y_W_m, fence.min_W_m.z() + fence.margin_m);
   WaypointsSpec path;
-  path.points_W_m = {here, target};
-  if ((here - target).norm() < 1e-6) path.points_W_m.pop_back();
+  path.points_W_m = {last_here_W_m_, target};
+  if ((last_here_W_m_ - target).norm() < 1e-6) path.points_W_m.pop_back();
   path.cruise_speed_mps = kLandSpeed_mps;
   path.yaw.yaw_rad = last_reference_yaw_rad_;
-  const bool flying = static_cast<bool>(SetMission(path, now_ns));
-  if (!flying) {
-    Land();
-    return;
-  }
-  landing_ = true;
+  landing_ = StartEnding(path, now_ns);
   land_target_W_m_ = target;
 }
 
 void FlightComputer::StopAndHold(std::int64_t now_ns) {
-  HoverSpec hold;
-  hold.p_W_m = last_has_estimate_ ? last_estimate_p_W_m_ : last_reference_p_W_m_;
-  hold.yaw_rad = last_reference_yaw_rad_;
-  const bool holding = static_cast<bool>(SetMission(hold, now_ns));
-  if (!holding) {
-    Land();
-    return;
-  }
-  stopping_ = true;
+  stopping_ = StartEnding(HoverSpec{last_here_W_m_, last_reference_yaw_rad_}, now_ns);
   stop_at_ns_ = now_ns + kStopHold_ns;
 }
 
@@ -189,7 +181,7 @@ Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* ou
   last_tick_ns_ = now_ns;
   ++counters_.ticks;
   // 0. The end of a flight: a landing at its point, a stop held its time.
-  if (landing_ && last_has_estimate_ && (last_estimate_p_W_m_ - land_target_W_m_).norm() < kLandReached_m)
+  if (landing_ && last_has_estimate_ && (last_here_W_m_ - land_target_W_m_).norm() < kLandReached_m)
     Land();
   if (stopping_ && now_ns >= stop_at_ns_) Land();
   const VehicleParams& vp = params_.believed;
@@ -275,8 +267,7 @@ Status FlightComputer::TickCommand(std::int64_t now_ns, FlightComputerOutput* ou
   (void)estimator_.SetThrustCommand(u, act != Actuation::kOff);
 
   last_has_estimate_ = out->has_estimate;
-  last_estimate_p_W_m_ = x.p_W_m;
-  last_reference_p_W_m_ = out->reference.p_W_m;
+  last_here_W_m_ = out->has_estimate ? x.p_W_m : out->reference.p_W_m;
   last_reference_yaw_rad_ = out->reference.yaw_rad;
 
   out->thrust_N = u;

@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "sblimp/core/onboard.h"
 #include "sblimp/crtp/quantize.h"
 
 namespace sblimp::virtual_cf {
@@ -178,6 +177,8 @@ VirtualCrazyflie::VirtualCrazyflie(const VirtualCrazyflieParams& params)
       estimator_(params.estimator, params.believed),
       velocity_(params.believed),
       tracking_(params.believed) {
+  watchdog_timing_.level_after_ns = SecondsToNs(params_.hold_after_s);
+  watchdog_timing_.stop_after_ns = SecondsToNs(params_.motors_off_after_s);
   std::size_t n = 0;
   const ParamTocEntry* t = ParamToc(&n);
   for (std::size_t i = 0; i < n && i < param_values_.size(); ++i) {
@@ -900,10 +901,7 @@ Stage VirtualCrazyflie::WatchdogStage(std::int64_t now_ns) {
   if (locked_) return Stage::kLocked;
   if (!has_setpoint_) return Stage::kIdle;
   if (stop_ || param_values_[ParamIndex(ParamVar::kStop)] != 0) return Stage::kStopped;
-  core::WatchdogParams timing;
-  timing.level_after_ns = SecondsToNs(params_.hold_after_s);
-  timing.stop_after_ns = SecondsToNs(params_.motors_off_after_s);
-  switch (core::StageForAge(now_ns - setpoint_valid_from_ns_, timing)) {
+  switch (core::StageForAge(now_ns - setpoint_valid_from_ns_, watchdog_timing_)) {
     case core::WatchdogStage::kLocked:
       locked_ = true;  // supervisor.c: locked until a reboot
       return Stage::kLocked;

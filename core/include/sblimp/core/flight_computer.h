@@ -186,11 +186,14 @@ class FlightComputer {
   bool stopping_ = false;
   Eigen::Vector3d land_target_W_m_ = Eigen::Vector3d::Zero();
   std::int64_t stop_at_ns_ = 0;
-  // The last tick's output that the sequences start from and end on.
+  // The last tick's output that the sequences start from and end on:
+  // where the blimp is (the estimate, else the reference) and the yaw.
   bool last_has_estimate_ = false;
-  Eigen::Vector3d last_estimate_p_W_m_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d last_reference_p_W_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_here_W_m_ = Eigen::Vector3d::Zero();
   double last_reference_yaw_rad_ = 0.0;
+  // Flies `spec` as the end of a flight, or lands at once when refused;
+  // returns whether it flies.
+  bool StartEnding(const TrajectorySpec& spec, std::int64_t now_ns);
   SupervisorMemory memory_;
   std::int64_t last_tick_ns_ = 0;
   bool ticked_ = false;

@@ -103,6 +103,7 @@
 
 #include "sblimp/core/controller.h"
 #include "sblimp/core/estimator.h"
+#include "sblimp/core/onboard.h"
 #include "sblimp/core/params.h"
 #include "sblimp/crtp/codec.h"
 #include "sblimp/crtp/messages.h"
@@ -301,6 +302,7 @@ class VirtualCrazyflie {
   void RebuildControllers();
 
   VirtualCrazyflieParams params_;
+  core::WatchdogParams watchdog_timing_;  // params_'s hold and motors-off times, in ns
   core::VehicleParams believed_;
   core::PoseEstimator estimator_;
   core::VelocityController velocity_;
