@@ -62,9 +62,13 @@
            writer whose reader went silent at the old 100 ms.
          - NackDelay 0: a reader asks for a lost sample at once, not up to
            100 ms later because it asked for another one recently.
-         - AutoReschedNackDelay 1.5 ms: a reader whose NACK or whose
-           retransmission got lost asks again after one heartbeat period,
-           not after 3 s.
+         - AutoReschedNackDelay 20 ms: a reader whose NACK or whose
+           retransmission got lost asks again after 20 ms, not after 3 s.
+           Not 1.5 ms: with 51 participants on 2 cores a retransmission
+           takes longer than that, every reader asked again before it
+           came, and the NACK storm stopped the run (50 agents in
+           lockstep: 166 ticks in 172 s, 0.01x real time; with 20 ms
+           0.71-0.78x; three blimps at 10 % loss 4.8x, as with 1.5 ms).
          Cost without loss: none with keep-all writers (WriterQos): the
          untuned profile took 13-26 % more CPU (likely as each writer holds 100 ms
          of unacknowledged samples); with keep-last writers the extra ACKs
@@ -74,7 +78,7 @@
     <Internal>
       <HeartbeatInterval min="1500us" minsched="1500us" max="100ms">1500us</HeartbeatInterval>
       <NackDelay>0ms</NackDelay>
-      <AutoReschedNackDelay>1500us</AutoReschedNackDelay>
+      <AutoReschedNackDelay>20ms</AutoReschedNackDelay>
     </Internal>
     <!-- ===== end of loss tuning ===== -->
   </Domain>
