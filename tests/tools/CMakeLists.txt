@@ -37,12 +37,21 @@ endif()
 
 if(SBLIMP_WITH_DDS)
   # sblimp_report on recordings made in-process with known errors, and
-  # sblimp-report's exit codes and files. DDS domains: 220..223 report.
+  # sblimp-report's exit codes and files. DDS domains: 220..224 report.
   sblimp_add_gtest(NAME tools_report_test SOURCES report_test.cpp
     LIBS sblimp_report sblimp_record SQLite::SQLite3 LABELS "unit;dds" DDS_DOMAIN 220)
   target_compile_definitions(tools_report_test PRIVATE
     SBLIMP_REPORT_PATH="$<TARGET_FILE:sblimp-report>")
   add_dependencies(tools_report_test sblimp-report)
+  # The recovery scorer and the expectations (and their JUnit XML) on
+  # recordings written row by row into the recorder's schema, and
+  # sblimp-report's --junit. DDS domain 226 (the schema's recorder only).
+  sblimp_add_gtest(NAME tools_recovery_test SOURCES recovery_test.cpp expectations_test.cpp
+    LIBS sblimp_report sblimp_record SQLite::SQLite3 LABELS "unit;dds" DDS_DOMAIN 226)
+  target_compile_definitions(tools_recovery_test PRIVATE
+    SBLIMP_REPORT_PATH="$<TARGET_FILE:sblimp-report>"
+    SBLIMP_JUNIT_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/junit_check.py")
+  add_dependencies(tools_recovery_test sblimp-report)
 endif()
 
 if(SBLIMP_WITH_DDS)

@@ -1,9 +1,10 @@
 # sblimp_report: scores a recording (tracking errors per vehicle against
-# its FullStateSetpoint, saturation, contacts), the table, summary.json and
+# its FullStateSetpoint, saturation, contacts and the recovery from them,
+# the swarm file's expectations), the table, summary.json and
 # gnuplot plots; sblimp-report is its command line.
 find_package(SQLite3 REQUIRED)
 add_library(sblimp_report STATIC src/score.cpp src/summary.cpp src/verdict.cpp src/plots.cpp
-            src/json.cpp)
+            src/json.cpp src/recovery.cpp src/expectations.cpp)
 add_library(sblimp::report ALIAS sblimp_report)
 target_include_directories(sblimp_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -116,6 +116,76 @@ std::string Script(const std::vector<std::uint16_t>& ids, double settle_s, doubl
   return g.str();
 }
 
+// [s] How much of the time before an episode's first contact its plot shows.
+constexpr double kEpisodeLead_s = 3.0;
+// [plots] At most this many episode plots per report: a swarm that bumps
+// all run long would otherwise bury the folder (summary.json has them all).
+constexpr std::size_t kMaxEpisodePlots = 100;
+// [arrows] Contacts marked per episode plot.
+constexpr std::size_t kMaxContactMarks = 30;
+
+std::string EpisodeName(std::uint16_t id, std::size_t k) {
+  return "recovery_v" + std::to_string(id) + "_" + std::to_string(k);
+}
+
+// One episode's error data, from kEpisodeLead_s before its first contact
+// to its window's end, thinned evenly to kMaxRowsPerVehicle rows.
+void WriteEpisodeData(const std::vector<ErrorSample>& errors, const RecoveryEpisode& e,
+                      const fs::path& path) {
+  const double from = e.first_contact_s - kEpisodeLead_s, to = e.window_end_s;
+  std::vector<const ErrorSample*> rows;
+  for (const ErrorSample& x : errors)
+    if (x.t_s >= from && x.t_s <= to) rows.push_back(&x);
+  const std::size_t stride =
+      std::max<std::size_t>(1, (rows.size() + kMaxRowsPerVehicle - 1) / kMaxRowsPerVehicle);
+  std::ostringstream o;
+  o << "# t_s  |p - p_ref| [m]\n";
+  for (std::size_t i = 0; i < rows.size(); i += stride)
+    o << Num(rows[i]->t_s) << ' ' << Num(rows[i]->error_m) << '\n';
+  if (rows.empty()) o << "NaN NaN\n";  // gnuplot refuses an empty file
+  WriteText(path, o.str());
+}
+
+// The gnuplot section of one episode's plot.
+std::string EpisodeScript(std::uint16_t id, std::size_t k, const VehicleRecovery& r) {
+  const RecoveryEpisode& e = r.episodes[k - 1];
+  const std::string name = EpisodeName(id, k);
+  std::ostringstream g;
+  g << "\nset terminal pngcairo size 1000,560 font 'sans,11' noenhanced\n"
+    << "set output '" << name << ".png'\n"
+    << "unset arrow\nunset label\nset size noratio\nset offsets 0, 0, 0, 0\n"
+    << "set key inside right top title ''\n"
+    << "set xlabel 'time [s]'\nset ylabel 'position error |p - p_ref| [m]'\n"
+    << "set title 'Vehicle " << id << ", episode " << k << ": " << e.contacts << " contact"
+    << (e.contacts == 1 ? "" : "s") << " from " << Num(e.first_contact_s) << " s; "
+    << (e.recovered ? "recovered at " + Num(e.recovered_at_s) + " s (after " + Num(e.recovery_s) +
+                          " s, held " + Num(r.options.hold_s) + " s)"
+                    : std::string("never recovered"))
+    << "'\n"
+    << "set xrange [" << Num(e.first_contact_s - kEpisodeLead_s) << ":"
+    << Num(std::max(e.window_end_s, e.first_contact_s + 1.0)) << "]\n"
+    << "set yrange [0:*]\n";
+  std::size_t marks = 0;
+  for (const ContactRecord& c : r.contacts) {
+    if (c.episode != static_cast<int>(k) || marks++ >= kMaxContactMarks) continue;
+    g << "set arrow from " << Num(c.t_s) << ", graph 0 to " << Num(c.t_s)
+      << ", graph 1 nohead lw 1.5 lc rgb '#D55E00'\n";
+  }
+  if (e.recovered)
+    g << "set arrow from " << Num(e.recovered_at_s) << ", graph 0 to " << Num(e.recovered_at_s)
+      << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#009E73'\n"
+      << "set object 1 rect from " << Num(e.recovered_at_s) << ", graph 0 to "
+      << Num(e.recovered_at_s + r.options.hold_s)
+      << ", graph 1 fc rgb '#009E73' fs transparent solid 0.08 noborder behind\n";
+  g << "plot '" << name << ".dat' using 1:2 with lines lw 1.5 lc rgb '#0072B2' title 'error', \\\n"
+    << "     " << Num(r.options.tolerance_m) << " with lines dt 3 lw 1.5 lc rgb '#636363' title 'tolerance "
+    << Num(r.options.tolerance_m) << " m', \\\n"
+    << "     NaN with lines lw 1.5 lc rgb '#D55E00' title 'contact', \\\n"
+    << "     NaN with lines dt 2 lw 1.5 lc rgb '#009E73' title 'recovered (hold shaded)'\n";
+  if (e.recovered) g << "unset object 1\n";
+  return g.str();
+}
+
 std::string ShellQuoted(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -132,6 +202,8 @@ PlotResult WritePlots(const record::RecordDb& db, const RunScore& score, const s
 
   // Whatever happens next, no plot of an earlier report survives it.
   for (const char* name : {"paths_top_down.png", "position_error.png"}) fs::remove(fs::path(dir) / name, ec);
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().filename().string().rfind("recovery_v", 0) == 0) fs::remove(entry.path(), ec);
 
   const std::int64_t origin_ns = detail::TimeOrigin(db);
   std::vector<std::uint16_t> ids;
@@ -148,7 +220,18 @@ PlotResult WritePlots(const record::RecordDb& db, const RunScore& score, const s
   }
   const double scored_max = Totals(score).max_position_error_m;
   const double clip = scored_max > 0.0 && max_error > 3.0 * scored_max ? 2.0 * scored_max : std::nan("");
-  WriteText(fs::path(dir) / "plots.gp", Script(ids, score.settle_s, clip));
+  std::string script = Script(ids, score.settle_s, clip);
+  std::vector<std::string> pngs = {"paths_top_down.png", "position_error.png"};
+  for (const VehicleScore& v : score.vehicles) {
+    if (v.recovery.episodes.empty() || pngs.size() - 2 >= kMaxEpisodePlots) continue;
+    const std::vector<ErrorSample> errors = PositionErrors(db, v.id);
+    for (std::size_t k = 1; k <= v.recovery.episodes.size() && pngs.size() - 2 < kMaxEpisodePlots; ++k) {
+      WriteEpisodeData(errors, v.recovery.episodes[k - 1], fs::path(dir) / (EpisodeName(v.id, k) + ".dat"));
+      script += EpisodeScript(v.id, k, v.recovery);
+      pngs.push_back(EpisodeName(v.id, k) + ".png");
+    }
+  }
+  WriteText(fs::path(dir) / "plots.gp", script);
 
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     result.message = "gnuplot is not installed (deploy/install-deps.sh installs gnuplot-nox); wrote " +
@@ -161,11 +244,11 @@ PlotResult WritePlots(const record::RecordDb& db, const RunScore& score, const s
     result.message = "gnuplot failed on " + dir + "/plots.gp (status " + std::to_string(status) + ")";
     return result;
   }
-  for (const char* name : {"paths_top_down.png", "position_error.png"}) {
+  for (const std::string& name : pngs) {
     const fs::path png = fs::path(dir) / name;
     if (fs::exists(png)) result.files.push_back(png.string());
   }
-  result.plotted = result.files.size() == 2;
+  result.plotted = result.files.size() == pngs.size();
   if (!result.plotted) result.message = "gnuplot wrote no PNG";
   return result;
 }

@@ -51,11 +51,21 @@ std::unordered_map<std::int64_t, detail::Reference> detail::LoadReferences(
   return refs;
 }
 
+const RecoveryOptions& ScoreOptions::RecoveryFor(std::uint16_t id) const {
+  const auto it = recovery_per_vehicle.find(id);
+  return it != recovery_per_vehicle.end() ? it->second : recovery;
+}
+
 RunScore ScoreRecording(const record::RecordDb& db, const ScoreOptions& options) {
   if (!(options.settle_s >= 0.0) || !std::isfinite(options.settle_s))
     throw ReportError("settle_s must be a finite number >= 0, got " + std::to_string(options.settle_s));
   if (!(options.u_min_N < options.u_max_N))
     throw ReportError("u_min_N must be below u_max_N");
+  if (const std::string bad = ValidateRecoveryOptions(options.recovery); !bad.empty())
+    throw ReportError("recovery: " + bad);
+  for (const auto& [id, o] : options.recovery_per_vehicle)
+    if (const std::string bad = ValidateRecoveryOptions(o); !bad.empty())
+      throw ReportError("vehicle " + std::to_string(id) + " recovery: " + bad);
 
   RunScore run;
   run.settle_s = options.settle_s;
@@ -140,6 +150,7 @@ RunScore ScoreRecording(const record::RecordDb& db, const ScoreOptions& options)
                              ? static_cast<double>(saturated) / static_cast<double>(v.armed_commands)
                              : kNaN;
     v.contacts = db.CountRows("ContactEvent", id);
+    v.recovery = ScoreRecovery(db, id, options.RecoveryFor(id));
     run.vehicles.push_back(v);
   }
   return run;

@@ -39,6 +39,35 @@ std::string JsonNumber(double x) {
   return b;
 }
 
+std::string RecoveryJson(const VehicleRecovery& r) {
+  std::ostringstream o;
+  o << "{\"tolerance_m\": " << JsonNumber(r.options.tolerance_m)
+    << ", \"hold_s\": " << JsonNumber(r.options.hold_s) << ", \"contact_events\": [";
+  for (std::size_t i = 0; i < r.contacts.size(); ++i) {
+    const ContactRecord& c = r.contacts[i];
+    o << (i ? ", " : "") << "{\"t_s\": " << JsonNumber(c.t_s) << ", \"contact_id\": " << c.contact_id
+      << ", \"other_kind\": " << common::JsonQuoted(c.other_kind) << ", \"other_id\": " << c.other_id
+      << ", \"impulse_Ns\": " << JsonNumber(c.impulse_Ns)
+      << ", \"normal_speed_mps\": " << JsonNumber(c.normal_speed_mps) << ", \"episode\": " << c.episode
+      << "}";
+  }
+  o << "], \"episodes\": [";
+  for (std::size_t i = 0; i < r.episodes.size(); ++i) {
+    const RecoveryEpisode& e = r.episodes[i];
+    o << (i ? ", " : "") << "{\"first_contact_s\": " << JsonNumber(e.first_contact_s)
+      << ", \"last_contact_s\": " << JsonNumber(e.last_contact_s) << ", \"contacts\": " << e.contacts
+      << ", \"max_excursion_m\": " << JsonNumber(e.max_excursion_m)
+      << ", \"max_excursion_at_s\": " << JsonNumber(e.max_excursion_at_s)
+      << ", \"recovered\": " << (e.recovered ? "true" : "false")
+      << ", \"recovered_at_s\": " << JsonNumber(e.recovered_at_s)
+      << ", \"recovery_s\": " << JsonNumber(e.recovery_s)
+      << ", \"why_not\": " << (e.recovered ? std::string("null") : common::JsonQuoted(e.unrecovered_why))
+      << "}";
+  }
+  o << "]}";
+  return o.str();
+}
+
 std::string VehicleJson(const VehicleScore& v, bool with_id) {
   std::ostringstream o;
   o << "{";
@@ -68,7 +97,7 @@ std::string VehicleJson(const VehicleScore& v, bool with_id) {
       o << (first ? "" : ", ") << common::JsonQuoted(counter) << ": " << n;
       first = false;
     }
-    o << "}";
+    o << "}, \"recovery\": " << RecoveryJson(v.recovery);
   }
   o << "}";
   return o.str();
@@ -123,6 +152,60 @@ SimSummary ReadSimSummary(const std::string& path) {
   return r;
 }
 
+namespace {
+
+// One vehicle's expectations as LaunchJson writes them: absent keys unset.
+VehicleExpectations ReadExpectations(const Json& e) {
+  VehicleExpectations x;
+  std::int64_t id = 0;
+  ReadNumber(e, "vehicle", id);
+  x.vehicle = static_cast<std::uint16_t>(id);
+  auto real = [&](const char* key, std::optional<double>& out) {
+    if (const Json* v = e.Get(key); v != nullptr && v->kind == Json::Kind::kNumber) {
+      double d = 0;
+      ReadNumber(e, key, d);
+      out = d;
+    }
+  };
+  auto whole = [&](const char* key, std::optional<std::int64_t>& out) {
+    if (const Json* v = e.Get(key); v != nullptr && v->kind == Json::Kind::kNumber) {
+      std::int64_t n = 0;
+      ReadNumber(e, key, n);
+      out = n;
+    }
+  };
+  real("recovered_within_s", x.recovered_within_s);
+  real("max_excursion_m", x.max_excursion_m);
+  whole("contacts_min", x.contacts_min);
+  whole("contacts_max", x.contacts_max);
+  real("mean_error_m", x.mean_error_m);
+  real("tolerance_m", x.tolerance_m);
+  real("hold_s", x.hold_s);
+  return x;
+}
+
+std::string ExpectationsJson(const VehicleExpectations& x) {
+  std::ostringstream o;
+  o << "{\"vehicle\": " << x.vehicle;
+  auto real = [&](const char* key, const std::optional<double>& v) {
+    if (v) o << ", \"" << key << "\": " << JsonNumber(*v);
+  };
+  auto whole = [&](const char* key, const std::optional<std::int64_t>& v) {
+    if (v) o << ", \"" << key << "\": " << *v;
+  };
+  real("recovered_within_s", x.recovered_within_s);
+  real("max_excursion_m", x.max_excursion_m);
+  whole("contacts_min", x.contacts_min);
+  whole("contacts_max", x.contacts_max);
+  real("mean_error_m", x.mean_error_m);
+  real("tolerance_m", x.tolerance_m);
+  real("hold_s", x.hold_s);
+  o << "}";
+  return o.str();
+}
+
+}  // namespace
+
 LaunchRecord ReadLaunchRecord(const std::string& path) {
   const Json doc = ReadJsonObject(path);
   LaunchRecord r;
@@ -134,6 +217,12 @@ LaunchRecord ReadLaunchRecord(const std::string& path) {
     ReadNumber(*t, "lost_samples_max", r.lost_samples_max);
     ReadNumber(*t, "recorder_restarts_max", r.recorder_restarts_max);
   }
+  ReadString(doc, "swarm", r.swarm);
+  if (const Json* es = doc.Get("expectations"); es != nullptr && es->kind == Json::Kind::kArray)
+    for (const Json& e : es->items) {
+      if (e.kind != Json::Kind::kObject) continue;
+      r.expectations.push_back(ReadExpectations(e));
+    }
   if (const Json* cs = doc.Get("children"); cs != nullptr && cs->kind == Json::Kind::kArray)
     for (const Json& c : cs->items) {
       if (c.kind != Json::Kind::kObject) continue;
@@ -154,11 +243,15 @@ LaunchRecord ReadLaunchRecord(const std::string& path) {
 
 std::string LaunchJson(const LaunchRecord& launch) {
   std::ostringstream o;
-  o << "{\n  \"world_exit_code\": " << launch.world_exit_code
+  o << "{\n  \"swarm\": " << common::JsonQuoted(launch.swarm)
+    << ",\n  \"world_exit_code\": " << launch.world_exit_code
     << ",\n  \"tolerance\": {\"missed_ticks_max\": " << launch.missed_ticks_max
     << ", \"lost_samples_max\": " << launch.lost_samples_max
     << ", \"recorder_restarts_max\": " << launch.recorder_restarts_max
-    << "},\n  \"children\": [";
+    << "},\n  \"expectations\": [";
+  for (std::size_t i = 0; i < launch.expectations.size(); ++i)
+    o << (i ? "," : "") << "\n    " << ExpectationsJson(launch.expectations[i]);
+  o << (launch.expectations.empty() ? "" : "\n  ") << "],\n  \"children\": [";
   for (std::size_t i = 0; i < launch.children.size(); ++i) {
     const LaunchRecord::Child& c = launch.children[i];
     o << (i ? "," : "") << "\n    {\"name\": " << common::JsonQuoted(c.name)
@@ -292,6 +385,61 @@ void AppendLosses(std::ostringstream& o, const RunScore& score) {
       << ": " << Fixed(score.outage_s, 2) << " s of wall time not recorded\n";
 }
 
+// [rows] More contacts than this are left to summary.json.
+constexpr std::size_t kMaxContactRows = 40;
+
+// Each contact, and the recovery episodes they make (recovery.h).
+void AppendRecovery(std::ostringstream& o, const RunScore& score) {
+  std::size_t contacts = 0;
+  for (const VehicleScore& v : score.vehicles) contacts += v.recovery.contacts.size();
+  if (contacts == 0) return;
+  o << "\ncontacts (ContactEvent):\n"
+       "vehicle     t [s]  with               impulse [N s]  normal speed [m/s]  episode\n";
+  std::size_t shown = 0;
+  for (const VehicleScore& v : score.vehicles)
+    for (const ContactRecord& c : v.recovery.contacts) {
+      if (shown++ >= kMaxContactRows) continue;
+      const std::string with =
+          c.other_kind + (c.other_kind == "ground" || c.other_id < 0 ? "" : " " + std::to_string(c.other_id));
+      char line[256];
+      std::snprintf(line, sizeof line, "%7u  %8s  %-17s  %13s  %18s  %7d\n", v.id, Fixed(c.t_s, 2).c_str(),
+                    with.c_str(), Fixed(c.impulse_Ns, 5).c_str(), Fixed(c.normal_speed_mps, 3).c_str(),
+                    c.episode);
+      o << line;
+    }
+  if (shown > kMaxContactRows)
+    o << "  ... " << shown - kMaxContactRows << " more in summary.json\n";
+  o << "\nrecovery (back within tolerance of the reference, and staying there for the hold):\n"
+       "vehicle  episode  contacts  first [s]  last [s]  excursion [m]  at [s]  tolerance [m]  hold [s]"
+       "  recovered at [s]  recovery [s]\n";
+  for (const VehicleScore& v : score.vehicles)
+    for (std::size_t k = 0; k < v.recovery.episodes.size(); ++k) {
+      const RecoveryEpisode& e = v.recovery.episodes[k];
+      char line[512];
+      std::snprintf(line, sizeof line, "%7u  %7zu  %8d  %9s  %8s  %13s  %6s  %13s  %8s  %16s  %12s\n", v.id,
+                    k + 1, e.contacts, Fixed(e.first_contact_s, 2).c_str(), Fixed(e.last_contact_s, 2).c_str(),
+                    Fixed(e.max_excursion_m, 4).c_str(), Fixed(e.max_excursion_at_s, 2).c_str(),
+                    Fixed(v.recovery.options.tolerance_m, 3).c_str(), Fixed(v.recovery.options.hold_s, 1).c_str(),
+                    e.recovered ? Fixed(e.recovered_at_s, 2).c_str() : "never",
+                    e.recovered ? Fixed(e.recovery_s, 2).c_str() : "-");
+      o << line;
+      if (!e.recovered) o << "                  never: " << e.unrecovered_why << "\n";
+    }
+}
+
+// The swarm file's expectations, one line each.
+void AppendExpectations(std::ostringstream& o, const RunScore& score) {
+  if (score.expectations.empty()) return;
+  std::size_t failed = 0;
+  for (const ExpectationResult& r : score.expectations) failed += r.passed ? 0 : 1;
+  o << "\nexpectations (swarm file): " << score.expectations.size() - failed << " of "
+    << score.expectations.size() << " met\n";
+  for (const ExpectationResult& r : score.expectations) {
+    o << r.Line() << "\n";
+    if (!r.passed) o << "      " << r.why << "\n";
+  }
+}
+
 }  // namespace
 
 std::string SummaryTable(const RunScore& score) {
@@ -301,6 +449,8 @@ std::string SummaryTable(const RunScore& score) {
   AppendScoreTable(o, score);
   AppendTimelines(o, score);
   AppendLosses(o, score);
+  AppendRecovery(o, score);
+  AppendExpectations(o, score);
   return o.str();
 }
 
@@ -322,7 +472,16 @@ std::string SummaryJson(const RunScore& score) {
   for (std::size_t i = 0; i < score.vehicles.size(); ++i)
     o << (i ? "," : "") << "\n    " << VehicleJson(score.vehicles[i], true);
   o << (score.vehicles.empty() ? "" : "\n  ") << "],\n  \"totals\": " << VehicleJson(Totals(score), false)
-    << ",\n  \"sim\": ";
+    << ",\n  \"expectations\": [";
+  for (std::size_t i = 0; i < score.expectations.size(); ++i) {
+    const ExpectationResult& r = score.expectations[i];
+    o << (i ? "," : "") << "\n    {\"vehicle\": " << r.vehicle << ", \"key\": " << common::JsonQuoted(r.key)
+      << ", \"expected\": " << common::JsonQuoted(r.expected)
+      << ", \"measured\": " << common::JsonQuoted(r.measured)
+      << ", \"passed\": " << (r.passed ? "true" : "false") << ", \"why\": " << common::JsonQuoted(r.why)
+      << "}";
+  }
+  o << (score.expectations.empty() ? "" : "\n  ") << "],\n  \"sim\": ";
   if (!score.sim) {
     o << "null";
   } else {

@@ -279,6 +279,12 @@ void JudgeRun(const record::RecordDb& db, RunScore* score) {
   for (const auto& [id, sv] : in_sim)
     if (scored.count(id) == 0) j.fail("vehicle " + std::to_string(id) + ": not in the recording");
 
+  // What the swarm file said the run must show: each failure its own reason.
+  score->expectations.clear();
+  if (launch != nullptr) score->expectations = CheckExpectations(*score, launch->expectations);
+  for (const ExpectationResult& r : score->expectations)
+    if (!r.passed) j.fail(r.Reason());
+
   verdict.clean = verdict.reasons.empty();
 }
 

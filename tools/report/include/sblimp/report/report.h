@@ -9,9 +9,11 @@
 /// with the same t_k), RotorCommand and ContactEvent rows; optionally the
 /// world's sim_summary.json.
 /// Outputs: a RunScore (per vehicle tracking errors, speed, saturation,
-/// contacts), printed as a table (SummaryTable), written as summary.json
-/// (SummaryJson) and drawn as PNGs (WritePlots, gnuplot).
-/// Parameters: ScoreOptions.
+/// contacts and their recovery episodes, recovery.h; the expectations'
+/// results, expectations.h), printed as a table (SummaryTable), written as
+/// summary.json (SummaryJson) and a JUnit XML report (JUnitXml), and drawn
+/// as PNGs (WritePlots, gnuplot).
+/// Parameters: ScoreOptions (with the RecoveryOptions).
 ///
 /// Time: every stamp is measured from the recording's origin, its earliest
 /// GroundTruth stamp (sim time 0 for a world that starts at 0; the first
@@ -32,6 +34,8 @@
 #include <vector>
 
 #include "sblimp/record/record_db.h"
+#include "sblimp/report/expectations.h"
+#include "sblimp/report/recovery.h"
 
 namespace sblimp::report {
 
@@ -47,6 +51,11 @@ struct ScoreOptions {
   /// [N] rotor limits; a command within 1e-9 N of either is saturated.
   double u_max_N = 0.15;
   double u_min_N = 0.0;
+  /// How every vehicle's recovery from contacts is measured (recovery.h),
+  /// unless recovery_per_vehicle names it (a swarm file's expect block).
+  RecoveryOptions recovery;
+  std::map<std::uint16_t, RecoveryOptions> recovery_per_vehicle;
+  const RecoveryOptions& RecoveryFor(std::uint16_t id) const;
 };
 
 /// One vehicle's life in the run, [s] from the recording's origin (sim
@@ -82,6 +91,7 @@ struct VehicleScore {
   std::int64_t armed_commands = 0;  ///< armed RotorCommands after settle
   std::int64_t contacts = 0;        ///< ContactEvent rows of the vehicle, whole run
   double duration_s = 0.0;          ///< first to last joined sample after settle
+  VehicleRecovery recovery;         ///< its contacts and recovery episodes
   VehicleTimeline timeline;         ///< filled by JudgeRun
 };
 
@@ -115,8 +125,11 @@ struct SimSummary {
 };
 
 /// What sblimp-launch saw of its processes (RUN_DIR/launch.json), and the
-/// swarm file's verdict tolerances.
+/// swarm file's verdict tolerances and expectations.
 struct LaunchRecord {
+  std::string swarm;  ///< the swarm file's name (its stem: "three"), for JUnit
+  /// Per vehicle that has any, resolved (expectations.h).
+  std::vector<VehicleExpectations> expectations;
   struct Child {
     std::string name;        ///< "record", "agent-3", "sim", "bridge"
     int restarts = 0;
@@ -166,6 +179,8 @@ struct RunScore {
   std::int64_t outages = 0;       ///< recorder restarts on this recording
   double outage_s = 0.0;          ///< [s] wall time no recorder ran, summed
   Verdict verdict;                ///< filled by JudgeRun
+  /// launch->expectations checked, filled by JudgeRun.
+  std::vector<ExpectationResult> expectations;
 };
 
 /// The whole swarm as one row: samples and contacts summed, means and
@@ -174,8 +189,9 @@ struct RunScore {
 VehicleScore Totals(const RunScore& score);
 
 /// Scores every vehicle that has a GroundTruth, FullStateSetpoint,
-/// RotorCommand or ContactEvent row. Throws ReportError for bad options,
-/// record::RecordError for an unreadable file.
+/// RotorCommand or ContactEvent row, and its recovery from contacts
+/// (ScoreRecovery with options.RecoveryFor(id)). Throws ReportError for bad
+/// options, record::RecordError for an unreadable file.
 RunScore ScoreRecording(const record::RecordDb& db, const ScoreOptions& options);
 
 /// Fills every vehicle's timeline, the gaps and outages, and the verdict,
@@ -188,7 +204,8 @@ RunScore ScoreRecording(const record::RecordDb& db, const ScoreOptions& options)
 /// lost_samples_max; lockstep missed more ticks than missed_ticks_max;
 /// the recorder restarted more than recorder_restarts_max times; the
 /// recording ends short of the world's run, or lacks a vehicle of it; the
-/// run was interrupted.
+/// run was interrupted; an expectation of score->launch failed
+/// (CheckExpectations, one reason each; results in score->expectations).
 void JudgeRun(const record::RecordDb& db, RunScore* score);
 
 /// Reads a sim_summary.json (sblimp-sim's --summary). Unknown fields are
@@ -196,10 +213,18 @@ void JudgeRun(const record::RecordDb& db, RunScore* score);
 /// file cannot be read or is no JSON object.
 SimSummary ReadSimSummary(const std::string& path);
 
-/// Aligned table for people: a header line, one row per vehicle, totals.
+/// Aligned table for people: a header line, one row per vehicle, totals;
+/// then the contacts and recovery episodes, and the expectations (one line
+/// each, pass or FAIL), when there are any.
 std::string SummaryTable(const RunScore& score);
 /// summary.json: settle_s, sim_time_s, per vehicle every VehicleScore
-/// field, "totals", and "sim" (the merged summary) or null.
+/// field (with "recovery": {tolerance_m, hold_s, contact_events: [{t_s,
+/// contact_id, other_kind, other_id, impulse_Ns, normal_speed_mps,
+/// episode}], episodes: [{first_contact_s, last_contact_s, contacts,
+/// max_excursion_m, max_excursion_at_s, recovered, recovered_at_s,
+/// recovery_s, why_not}]}, null where never), "totals", "expectations"
+/// ([{vehicle, key, expected, measured, passed, why}]), and "sim" (the
+/// merged summary) or null.
 std::string SummaryJson(const RunScore& score);
 
 struct PlotResult {
@@ -214,6 +239,11 @@ struct PlotResult {
 ///   paths_top_down.png  x-y path of every blimp (solid) against its
 ///                       reference (dashed), equal axes, key by vehicle id
 ///   position_error.png  |p_truth - p_ref| over time per blimp, settle marked
+///   recovery_v<id>_<k>.png  per recovery episode k (1-based) of vehicle
+///                       id: its position error from 3 s before the first
+///                       contact to recovery + hold_s (or the end), the
+///                       tolerance, the contacts and the recovery marked
+///                       (data: recovery_v<id>_<k>.dat)
 /// Without gnuplot it writes the data and script and returns plotted =
 /// false with the reason; throws ReportError only when `dir` is unwritable.
 PlotResult WritePlots(const record::RecordDb& db, const RunScore& score, const std::string& dir);
