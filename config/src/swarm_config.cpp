@@ -205,6 +205,26 @@ std::optional<address::LinkUri> VehicleEntry::LinkAddress() const {
   return std::visit(Visitor{}, kind);
 }
 
+bool Expectations::empty() const {
+  return !recovered_within_s && !max_excursion_m && !contacts_min && !contacts_max &&
+         !mean_error_m && !tolerance_m && !hold_s;
+}
+
+Expectations Expectations::OverriddenBy(const Expectations& over) const {
+  Expectations e = *this;
+  auto take = [](auto& into, const auto& from) {
+    if (from) into = from;
+  };
+  take(e.recovered_within_s, over.recovered_within_s);
+  take(e.max_excursion_m, over.max_excursion_m);
+  take(e.contacts_min, over.contacts_min);
+  take(e.contacts_max, over.contacts_max);
+  take(e.mean_error_m, over.mean_error_m);
+  take(e.tolerance_m, over.tolerance_m);
+  take(e.hold_s, over.hold_s);
+  return e;
+}
+
 const VehicleEntry* SwarmConfig::Find(std::uint16_t id) const {
   for (const auto& v : vehicles)
     if (v.id == id) return &v;
@@ -219,6 +239,39 @@ void ReadGeofence(StrictMap fence, SwarmConfig* c) {
   if (!(c->geofence_min_W_m.array() < c->geofence_max_W_m.array()).all())
     fence.Fail(fence.node(), fence.Key("max_W_m"), "must be above min_W_m on every axis");
   fence.Finish();
+}
+
+// One `expect:` block (Expectations' doc has each key's unit and range).
+Expectations ReadExpect(StrictMap m) {
+  Expectations e;
+  auto real = [&m](const char* key, double min, double max, std::optional<double>& out) {
+    if (m.Has(key)) out = m.Number(key, min, max);
+  };
+  auto count = [&m](const char* key, std::optional<std::int64_t>& out) {
+    if (!m.Has(key)) return;
+    const YAML::Node node = m.node()[key];
+    const double value = m.Number(key, 0, 1e9);
+    if (std::floor(value) != value) m.Fail(node, m.Key(key), "must be a whole number");
+    out = static_cast<std::int64_t>(value);
+  };
+  real("recovered_within_s", 0, 1e6, e.recovered_within_s);
+  real("max_excursion_m", 0, 100, e.max_excursion_m);
+  count("contacts_min", e.contacts_min);
+  count("contacts_max", e.contacts_max);
+  real("mean_error_m", 0, 100, e.mean_error_m);
+  real("tolerance_m", 1e-4, 10, e.tolerance_m);
+  real("hold_s", 0, 3600, e.hold_s);
+  m.Finish();
+  return e;
+}
+
+// contacts_min above contacts_max (after the vehicle's block overrode the
+// top level's) can never pass: an error at the block that set the later.
+void CheckContactBounds(const Expectations& e, const StrictMap& at, const YAML::Node& node) {
+  if (e.contacts_min && e.contacts_max && *e.contacts_min > *e.contacts_max)
+    at.Fail(node, at.Key("contacts_max"),
+            "= " + std::to_string(*e.contacts_max) + " is below contacts_min = " +
+                std::to_string(*e.contacts_min));
 }
 
 void ReadVerdict(StrictMap t, SwarmConfig* c) {
@@ -324,6 +377,12 @@ VehicleEntry ReadVehicle(StrictMap& m, const YAML::Node& node, const Layer& all,
     v.mission = core::HoverSpec{v.start_p_W_m, v.start_yaw_rad};
   }
   if (m.Has("lift_loss")) ReadLiftLoss(m.Map("lift_loss"), &v);
+  v.expect = c.expect;
+  if (m.Has("expect")) {
+    const YAML::Node block = m.node()["expect"];
+    v.expect = c.expect.OverriddenBy(ReadExpect(m.Map("expect")));
+    CheckContactBounds(v.expect, StrictMap(block, m.Key("expect"), source), block);
+  }
   if (m.Has("hardware")) ReadHardware(m.Map("hardware"), &v);
   for (const auto* params : {&v.true_params, &v.believed_params}) {
     const auto errors = core::Validate(*params);
@@ -354,6 +413,11 @@ SwarmConfig ParseSwarmConfig(const std::string& text, const std::string& source,
     r.Finish();
   }
   if (top.Has("verdict")) ReadVerdict(top.Map("verdict"), &c);
+  if (top.Has("expect")) {
+    const YAML::Node node = top.node()["expect"];
+    c.expect = ReadExpect(top.Map("expect"));
+    CheckContactBounds(c.expect, StrictMap(node, "expect", source), node);
+  }
   Layer all;
   if (top.Has("all")) {
     StrictMap m = top.Map("all");

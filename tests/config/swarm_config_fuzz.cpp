@@ -73,6 +73,14 @@ void CheckLoaded(const config::SwarmConfig& c) {
     if (v.mission) Require(static_cast<bool>(sblimp::core::Validate(*v.mission)), "mission valid");
     Require(v.lift_loss_at_s == -1 || FiniteIn(v.lift_loss_at_s, 0, 1e6), "leak time");
     Require(FiniteIn(v.lift_loss_g, 0, 100), "leak mass never negative");
+    const config::Expectations& x = v.expect;
+    Require(!x.recovered_within_s || FiniteIn(*x.recovered_within_s, 0, 1e6), "expect time");
+    Require(!x.max_excursion_m || FiniteIn(*x.max_excursion_m, 0, 100), "expect excursion");
+    Require(!x.mean_error_m || FiniteIn(*x.mean_error_m, 0, 100), "expect mean error");
+    Require(!x.tolerance_m || FiniteIn(*x.tolerance_m, 1e-4, 10), "expect tolerance");
+    Require(!x.hold_s || FiniteIn(*x.hold_s, 0, 3600), "expect hold");
+    Require(!x.contacts_min || !x.contacts_max || *x.contacts_min <= *x.contacts_max,
+            "contacts_min <= contacts_max");
     const config::BelievedSensors& bs = v.believed_sensors;
     Require(FiniteIn(bs.mocap_position_noise_m, 1e-5, 1) && FiniteIn(bs.mocap_attitude_noise_deg, 1e-3, 10) &&
                 FiniteIn(bs.gyro_noise_radps, 1e-5, 1) && FiniteIn(bs.accel_noise_mps2, 1e-4, 10) &&

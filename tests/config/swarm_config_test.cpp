@@ -298,3 +298,89 @@ TEST(SwarmConfig, HardwareLinkDefaultsAndOverrides) {
 
 }  // namespace
 }  // namespace sblimp::config
+
+namespace sblimp::config {
+namespace {
+
+const std::string kHead = "world: w.yaml\ngeofence: {min_W_m: [-1, -1, 0], max_W_m: [1, 1, 2]}\n";
+
+TEST(SwarmConfig, ExpectationsHoldForEveryVehicleAndAVehicleOverridesKeyByKey) {
+  const SwarmConfig plain =
+      ParseSwarmConfig(kHead + "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n", "s.yaml", "/d");
+  EXPECT_TRUE(plain.expect.empty());
+  EXPECT_TRUE(plain.vehicles[0].expect.empty());  // nothing expected unless written
+
+  const SwarmConfig c = ParseSwarmConfig(
+      kHead +
+          "expect: {recovered_within_s: 30, max_excursion_m: 0.6, contacts_min: 1, mean_error_m: 0.05,\n"
+          "         tolerance_m: 0.08, hold_s: 4}\n"
+          "vehicles:\n"
+          "  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n"
+          "  - id: 2\n"
+          "    start: {p_W_m: [0.5, 0, 1]}\n"
+          "    expect: {contacts_min: 0, contacts_max: 0, hold_s: 0}\n",
+      "s.yaml", "/d");
+  EXPECT_EQ(c.expect.recovered_within_s, 30.0);
+  const Expectations& one = c.Find(1)->expect;
+  EXPECT_EQ(one.recovered_within_s, 30.0);
+  EXPECT_EQ(one.max_excursion_m, 0.6);
+  EXPECT_EQ(one.contacts_min, 1);
+  EXPECT_FALSE(one.contacts_max.has_value());
+  EXPECT_EQ(one.mean_error_m, 0.05);
+  EXPECT_EQ(one.tolerance_m, 0.08);
+  EXPECT_EQ(one.hold_s, 4.0);
+  const Expectations& two = c.Find(2)->expect;
+  EXPECT_EQ(two.recovered_within_s, 30.0);  // the top level's, kept
+  EXPECT_EQ(two.contacts_min, 0);           // its own, key by key
+  EXPECT_EQ(two.contacts_max, 0);
+  EXPECT_EQ(two.tolerance_m, 0.08);
+  EXPECT_EQ(two.hold_s, 0.0);
+}
+
+TEST(SwarmConfig, BadExpectationsNameFileLineAndKey) {
+  const std::string one = "vehicles:\n  - {id: 1, start: {p_W_m: [0, 0, 1]}}\n";
+  const struct {
+    const char* what;
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {"unknown key", kHead + "expect: {recovered_in_s: 30}\n" + one,
+       "s.yaml:3:10: expect.recovered_in_s: is not a known key"},
+      {"wrong type", kHead + "expect: {max_excursion_m: far}\n" + one,
+       "s.yaml:3:27: expect.max_excursion_m: 'far' is not a number"},
+      {"not a mapping", kHead + "expect: 30\n" + one, "s.yaml:3:9: expect"},
+      {"negative time", kHead + "expect: {recovered_within_s: -1}\n" + one,
+       "expect.recovered_within_s: = -1 is outside [0, 1e+06]"},
+      {"zero tolerance", kHead + "expect: {tolerance_m: 0}\n" + one,
+       "expect.tolerance_m: = 0 is outside [0.0001, 10]"},
+      {"hold too long", kHead + "expect: {hold_s: 4000}\n" + one, "expect.hold_s: = 4000 is outside [0, 3600]"},
+      {"fractional count", kHead + "expect: {contacts_min: 1.5}\n" + one,
+       "s.yaml:3:24: expect.contacts_min: must be a whole number"},
+      {"negative count", kHead + "expect: {contacts_max: -1}\n" + one, "expect.contacts_max: = -1 is outside [0, 1e+09]"},
+      {"min above max", kHead + "expect: {contacts_min: 3, contacts_max: 2}\n" + one,
+       "s.yaml:3:9: expect.contacts_max: = 2 is below contacts_min = 3"},
+      {"min above max after the override",
+       kHead + "expect: {contacts_max: 2}\nvehicles:\n  - id: 1\n    start: {p_W_m: [0, 0, 1]}\n"
+               "    expect: {contacts_min: 3}\n",
+       "s.yaml:7:13: vehicles[0].expect.contacts_max: = 2 is below contacts_min = 3"},
+      {"vehicle's unknown key",
+       kHead + "vehicles:\n  - id: 1\n    start: {p_W_m: [0, 0, 1]}\n    expect: {mean_error: 0.1}\n",
+       "s.yaml:6:14: vehicles[0].expect.mean_error: "},
+      {"vehicle's out of range",
+       kHead + "vehicles:\n  - id: 1\n    start: {p_W_m: [0, 0, 1]}\n    expect: {mean_error_m: 101}\n",
+       "vehicles[0].expect.mean_error_m: = 101 is outside [0, 100]"},
+      {"given twice", kHead + "expect: {hold_s: 1, hold_s: 2}\n" + one, "expect.hold_s: is given twice"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      ParseSwarmConfig(c.yaml, "s.yaml", "/d");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sblimp::config

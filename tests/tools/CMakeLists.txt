@@ -56,7 +56,8 @@ endif()
 
 if(SBLIMP_WITH_DDS)
   # sblimp-launch as processes: a SIGKILLed launcher leaves no child behind
-  # and a closed recording; one run per domain. DDS domains 200..202.
+  # and a closed recording; one run per domain; the swarm file's
+  # expectations and --junit. DDS domains 200..202 and 194.
   sblimp_add_gtest(NAME tools_launch_test SOURCES launch_test.cpp
     LIBS sblimp_record LABELS "scenario;dds" DDS_DOMAIN 200)
   target_compile_definitions(tools_launch_test PRIVATE
@@ -65,6 +66,7 @@ if(SBLIMP_WITH_DDS)
     SBLIMP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/tests/scenarios"
     SBLIMP_SWARMS_DIR="${PROJECT_SOURCE_DIR}/deploy/swarms"
     SBLIMP_LAUNCH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/launch_runs"
+    SBLIMP_JUNIT_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/junit_check.py"
     SBLIMP_LOOPBACK_XML="${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml")
   add_dependencies(tools_launch_test sblimp-launch sblimp-sim)
   # Several lockstep processes per case: one at a time on a busy machine.

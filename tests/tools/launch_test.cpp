@@ -255,4 +255,63 @@ TEST(Launch, AWorldOrALaunchBesideARunningOneRefuses) {
   ExpectClean(first, Wait(running, std::chrono::seconds(60)), true);
 }
 
+// The swarm file's expectations at the end of a run: one met, two that
+// cannot be (no contact in an empty world: never a silent pass), each on
+// its line; the run fails with them as reasons; --junit writes the XML CI
+// reads (parsed with python3's xml.etree when there is one). Domain 194
+// (the launcher's base 200 - 6: 203 on are the agents').
+TEST(Launch, ExpectationsAreCheckedAndWrittenAsJUnit) {
+  const int domain = Domain(-6);
+  const fs::path dir = Work("expect");
+  const fs::path swarm = dir.string() + "-swarm.yaml";
+  {
+    std::ofstream out(swarm);
+    out << "world: " SBLIMP_SWARMS_DIR "/../worlds/empty.yaml\n"
+           "geofence: {min_W_m: [-3, -3, -1], max_W_m: [3, 3, 3]}\n"
+           "expect: {mean_error_m: 1, recovered_within_s: 30}\n"
+           "vehicles:\n"
+           "  - id: 1\n"
+           "    start: {p_W_m: [1, 0, 1], yaw_deg: 0}\n"
+           "    mission: {hover: {p_W_m: [1, 0, 1]}}\n"
+           "    expect: {contacts_min: 1}\n";
+  }
+  const fs::path junit = dir.string() + "-junit.xml";
+  fs::remove(junit);
+  std::vector<std::string> args = Launch(swarm.string(), 8, domain, dir);
+  args.push_back("--junit");
+  args.push_back(junit.string());
+  const int code = Wait(Start(args, dir.string() + ".log"), std::chrono::seconds(180));
+  const std::string log = Read(dir.string() + ".log");
+  EXPECT_EQ(code, 1) << log;
+  EXPECT_NE(log.find("expectations (swarm file): 1 of 3 met"), std::string::npos) << log;
+  for (const char* line :
+       {"  vehicle 1      recovered_within_s  <= 30 s        measured no contact        FAIL",
+        "  vehicle 1      contacts_min        >= 1           measured 0                 FAIL",
+        "  vehicle 1      mean_error_m        <= 1 m         measured "})
+    EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
+  EXPECT_NE(log.find("verdict: FAILED: expectation failed: vehicle 1 recovered_within_s 30 s: it had no "
+                     "contact to recover from (0 ContactEvent rows); expectation failed: vehicle 1 "
+                     "contacts_min 1: 0 ContactEvent rows, fewer than 1\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(Read(dir / "launch.json").find("\"swarm\": \"expect-swarm\""), std::string::npos);
+  const std::string xml = Read(junit);
+  EXPECT_NE(xml.find("<testsuite name=\"sblimp.expect-swarm\" tests=\"4\" failures=\"3\""),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"sblimp.expect-swarm.vehicle1\" name=\"contacts_min\">"),
+            std::string::npos)
+      << xml;
+  if (std::system("python3 -c 'import xml.etree' > /dev/null 2>&1") == 0) {
+    const std::string parsed = dir.string() + "-junit.txt";
+    const std::string cmd = "python3 '" SBLIMP_JUNIT_CHECK "' '" + junit.string() + "' > '" + parsed + "' 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << Read(parsed);
+    EXPECT_NE(Read(parsed).find("sblimp.expect-swarm.vehicle1 mean_error_m PASS\n"), std::string::npos)
+        << Read(parsed);
+    EXPECT_NE(Read(parsed).find("sblimp.expect-swarm verdict FAIL: verdict: FAILED: expectation failed"),
+              std::string::npos)
+        << Read(parsed);
+  }
+}
+
 }  // namespace

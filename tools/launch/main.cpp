@@ -2,6 +2,7 @@
 //
 //   sblimp-launch deploy/swarms/NAME.yaml [--headless] [--duration S]
 //                 [--mode lockstep|realtime] [--seed N] [--out RUN_DIR]
+//                 [--junit FILE]
 //
 // Starts the recorder, one sblimp-agent per blimp, the world (sblimp-sim,
 // which the swarm file names) and, when the swarm has hardware vehicles,
@@ -18,11 +19,16 @@
 //   RUN_DIR/summary.json, plots/     per-vehicle scores (sblimp-report)
 //   RUN_DIR/logs/*.log               each child's output
 //   RUN_DIR/launch.json              what the launcher saw of its children
-// It ends with the run's verdict (sblimp-report, JudgeRun): one line that
-// says whether the run is clean, or every reason it is not.
+// It ends with the contacts and their recovery, the swarm file's `expect:`
+// checks (one line each: measured, pass or FAIL) and the run's verdict
+// (sblimp-report, JudgeRun): one line that says whether the run is clean,
+// or every reason it is not. --junit FILE also writes a JUnit XML report
+// (a testcase for the verdict and one per expectation and vehicle) for CI;
+// when sblimp-report cannot, the launcher writes one from its own verdict.
 // Exit codes: 0 a clean run; 1 the run failed (the verdict's reasons: a
 // process died and was not restarted, a blimp latched or lost its rotors,
-// samples lost, ticks missed beyond the swarm file's `verdict` tolerance)
+// samples lost, ticks missed beyond the swarm file's `verdict` tolerance,
+// an expectation failed)
 // or the report could not be made; 2 bad arguments, a bad swarm/world
 // file, a domain that already has a run (one run per domain:
 // sblimp/dds/domain_claim.h), or a world that refused to start.
@@ -50,6 +56,7 @@
 #include "sblimp/dds/domain_claim.h"
 #include "sblimp/physics/swarm_check.h"
 #include "sblimp/physics/world_config.h"
+#include "sblimp/report/json.h"
 #include "sblimp/report/report.h"
 
 namespace {
@@ -77,8 +84,68 @@ std::string DefaultRunDir(const std::string& swarm_path) {
 // table and verdict; returns the launcher's exit code (0 clean, 1 failed).
 // The verdict line appears however the run ended: when the report cannot
 // give it (a full disk), the launcher prints its own, from what it knows.
+// The expectations' results sblimp-report wrote into summary.json; those
+// it did not (no summary, or none there) as failed "not checked": an
+// expectation never passes unmeasured.
+std::vector<sblimp::report::ExpectationResult> CheckedOrNot(
+    const std::string& run_dir, const sblimp::report::LaunchRecord& record) {
+  using namespace sblimp;
+  std::vector<report::ExpectationResult> results;
+  try {
+    const report::Json summary = report::ReadJsonObject((fs::path(run_dir) / "summary.json").string());
+    if (const report::Json* es = summary.Get("expectations"); es != nullptr)
+      for (const report::Json& e : es->items) {
+        report::ExpectationResult r;
+        std::int64_t vehicle = 0;
+        report::ReadNumber(e, "vehicle", vehicle);
+        r.vehicle = static_cast<std::uint16_t>(vehicle);
+        report::ReadString(e, "key", r.key);
+        report::ReadString(e, "expected", r.expected);
+        report::ReadString(e, "measured", r.measured);
+        report::ReadBool(e, "passed", r.passed);
+        report::ReadString(e, "why", r.why);
+        results.push_back(r);
+      }
+  } catch (const report::ReportError&) {
+    results.clear();
+  }
+  bool any_set = false;
+  for (const report::VehicleExpectations& e : record.expectations)
+    any_set = any_set || e.recovered_within_s || e.max_excursion_m || e.contacts_min ||
+              e.contacts_max || e.mean_error_m;
+  if (results.empty() && any_set) {
+    report::ExpectationResult r;
+    r.key = "expectations";
+    r.measured = "-";
+    r.why = "not checked: sblimp-report gave no results (see " + run_dir + "/logs/report.log)";
+    results.push_back(r);
+  }
+  return results;
+}
+
+// The JUnit report from the launcher's own verdict, when sblimp-report's
+// cannot stand (it failed, or the launcher knows reasons it did not).
+void WriteOwnJUnit(const std::string& path, const std::string& run_dir,
+                   const sblimp::report::LaunchRecord& record,
+                   const std::vector<std::string>& reasons) {
+  using namespace sblimp;
+  report::RunScore score;
+  score.verdict.clean = false;
+  score.verdict.reasons = reasons;
+  try {
+    score.sim = report::ReadSimSummary((fs::path(run_dir) / "sim_summary.json").string());
+  } catch (const report::ReportError&) {
+  }
+  score.expectations = CheckedOrNot(run_dir, record);
+  std::ofstream out(path, std::ios::trunc);
+  out << report::JUnitXml(score, record.swarm);
+  out.close();
+  if (!out) std::cerr << "sblimp-launch: cannot write " << path << "\n";
+}
+
 int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
-                     const sblimp::report::LaunchRecord& record, int sim_code) {
+                     const sblimp::report::LaunchRecord& record, int sim_code,
+                     const std::string& junit) {
   using namespace sblimp;
   std::vector<std::string> own_reasons;
   if (sim_code != 0) own_reasons.push_back("the world ended with code " + std::to_string(sim_code));
@@ -95,7 +162,12 @@ int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
   }
   // The scores, the summary, the plots and the verdict, from the recording.
   launch::Children report;
-  report.Start({"report", {Binary(SBLIMP_REPORT_EXE), run_dir}, logs + "/report.log", false, 0});
+  std::vector<std::string> report_argv = {Binary(SBLIMP_REPORT_EXE), run_dir};
+  if (!junit.empty()) {
+    report_argv.push_back("--junit");
+    report_argv.push_back(junit);
+  }
+  report.Start({"report", report_argv, logs + "/report.log", false, 0});
   while (report.Running(0)) {
     report.Poll([](const launch::ChildState&, bool) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -115,13 +187,34 @@ int ReportAndVerdict(const std::string& run_dir, const std::string& logs,
     std::string line = "verdict: FAILED: ";
     for (std::size_t i = 0; i < own_reasons.size(); ++i) line += (i ? "; " : "") + own_reasons[i];
     std::cout << line << "\n";
+    if (!junit.empty()) WriteOwnJUnit(junit, run_dir, record, own_reasons);
   }
   return report_code == 0 && own_reasons.empty() ? 0 : 1;
 }
 
+// Each vehicle's resolved `expect:` block, as sblimp-report reads it from
+// launch.json (the one place config's Expectations become report's).
+std::vector<sblimp::report::VehicleExpectations> ExpectationsOf(const sblimp::config::SwarmConfig& swarm) {
+  std::vector<sblimp::report::VehicleExpectations> out;
+  for (const sblimp::config::VehicleEntry& v : swarm.vehicles) {
+    if (v.expect.empty()) continue;
+    sblimp::report::VehicleExpectations e;
+    e.vehicle = v.id;
+    e.recovered_within_s = v.expect.recovered_within_s;
+    e.max_excursion_m = v.expect.max_excursion_m;
+    e.contacts_min = v.expect.contacts_min;
+    e.contacts_max = v.expect.contacts_max;
+    e.mean_error_m = v.expect.mean_error_m;
+    e.tolerance_m = v.expect.tolerance_m;
+    e.hold_s = v.expect.hold_s;
+    out.push_back(e);
+  }
+  return out;
+}
+
 // The command line.
 struct LaunchArgs {
-  std::string swarm_path, run_dir, mode = "lockstep";
+  std::string swarm_path, run_dir, mode = "lockstep", junit;
   bool headless = false;
   double duration_s = 60;
   long long seed = -1;
@@ -141,6 +234,8 @@ std::optional<int> ParseArgs(int argc, char** argv, LaunchArgs* a) {
   app.add_option("--seed", a->seed, "seed of every random stream (default: the world file's)")
       ->check(CLI::Range(0LL, 9007199254740992LL));
   app.add_option("--out", a->run_dir, "run folder (default runs/SWARM-DATE-TIME)");
+  app.add_option("--junit", a->junit,
+                 "also write a JUnit XML report (the verdict, each expectation) to FILE");
   app.add_option("--domain", a->domain, "DDS domain id (default $SBLIMP_DOMAIN or 0)")
       ->check(CLI::Range(0, 232));
   try {
@@ -360,6 +455,9 @@ int main(int argc, char** argv) {
   record.missed_ticks_max = swarm.verdict.missed_ticks_max;
   record.lost_samples_max = swarm.verdict.lost_samples_max;
   record.recorder_restarts_max = swarm.verdict.recorder_restarts_max;
+  record.swarm = fs::path(swarm_path).stem().string();
+  record.expectations = ExpectationsOf(swarm);
+  if (!args.junit.empty()) args.junit = fs::absolute(args.junit).string();
   EndWatch on_end;
   int sim_code = 0;
   try {
@@ -371,11 +469,15 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "sblimp-launch: " << e.what() << "\n";
     std::cout << "verdict: FAILED: sblimp-launch: " << e.what() << "\n";
+    if (!args.junit.empty())
+      WriteOwnJUnit(args.junit, run_dir, record, {std::string("sblimp-launch: ") + e.what()});
     return 1;
   }
   if (sim_code == 2) {  // the world refused to start: nothing was flown
     std::cout << "verdict: FAILED: the world refused to start (see " << logs << "/sim.log)\n";
+    if (!args.junit.empty())
+      WriteOwnJUnit(args.junit, run_dir, record, {"the world refused to start (see " + logs + "/sim.log)"});
     return 2;
   }
-  return ReportAndVerdict(run_dir, logs, record, sim_code);
+  return ReportAndVerdict(run_dir, logs, record, sim_code, args.junit);
 }

@@ -172,7 +172,7 @@ std::string ExpectationResult::Line() const {
   std::snprintf(b, sizeof b, "  vehicle %-5u  %-18s  %2s %-10s  measured %-16s  %s", vehicle,
                 key.c_str(), Comparison(key), expected.c_str(), measured.c_str(),
                 passed ? "pass" : "FAIL");
-  return b;
+  return passed ? std::string(b) : std::string(b) + ": " + why;
 }
 
 std::string ExpectationResult::Reason() const {

@@ -436,7 +436,6 @@ void AppendExpectations(std::ostringstream& o, const RunScore& score) {
     << score.expectations.size() << " met\n";
   for (const ExpectationResult& r : score.expectations) {
     o << r.Line() << "\n";
-    if (!r.passed) o << "      " << r.why << "\n";
   }
 }
 

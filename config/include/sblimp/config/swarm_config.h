@@ -23,6 +23,14 @@
 ///     missed_ticks_max: 0          # lockstep vehicle-ticks stepped on the timeout
 ///     lost_samples_max: 0          # samples missing from the recording (seq gaps)
 ///     recorder_restarts_max: 0     # recorder restarts (each an outage in the recording)
+///   expect:                        # optional: what the run must show, every vehicle
+///     recovered_within_s: 30       # [s] [0, 1e6] each contact episode recovered within
+///     max_excursion_m: 0.6         # [m] [0, 100] no excursion after a contact beyond
+///     contacts_min: 1              # [ContactEvent rows] [0, 1e9] at least this many
+///     contacts_max: 10             # [ContactEvent rows] [0, 1e9] at most this many
+///     mean_error_m: 0.05           # [m] [0, 100] mean |p - p_ref| after settle at most
+///     tolerance_m: 0.05            # [m] [1e-4, 10] recovered: back within this (default 0.05)
+///     hold_s: 5                    # [s] [0, 3600] and staying there this long (default 5)
 ///   vehicles:                      # required, one or more
 ///     - id: 1                      # required, 0..65535, unique
 ///       type: heavy                # optional, a key of `types`
@@ -39,6 +47,7 @@
 ///         mocap: extpose           # extpose | packed (broadcast, many vehicles)
 ///         rigid_body: 1            # NatNet rigid body id (sblimp-mocap), default id
 ///       lift_loss: {at_s: 30, mass_g: 2}  # sim only: the balloon loses 2 g of lift at 30 s
+///       expect: {contacts_min: 0}  # this vehicle's: overrides the top level's key by key
 ///       params / true / believed / sensors / restart: as in `all`
 /// Parameter names are VehicleParamTable's (`sblimp-sweep --list` style,
 /// e.g. body.mass_kg, rotor.tau_motor_s), dotted or nested. Precedence:
@@ -129,6 +138,38 @@ struct BelievedSensors {
   core::EstimatorParams ApplyTo(core::EstimatorParams base) const;
 };
 
+/// What a run must show (an `expect:` block), checked by sblimp-launch at
+/// the end of the run (tools/report/expectations.h: a failed one fails the
+/// run's verdict). Every key is optional: unset, it is not checked. The
+/// top-level block holds for every vehicle; a vehicle's own block
+/// overrides it key by key. ContactEvent rows are the simulated world's.
+struct Expectations {
+  /// [s] [0, 1e6]: every recovery episode (contacts grouped, see
+  /// tools/report/recovery.h) recovered within this long of its first
+  /// contact. Fails when the vehicle had no contact.
+  std::optional<double> recovered_within_s;
+  /// [m] [0, 100]: no episode's largest |p_truth - p_ref| beyond this.
+  /// Fails when the vehicle had no contact.
+  std::optional<double> max_excursion_m;
+  /// [ContactEvent rows] [0, 1e9], whole numbers: at least / at most this
+  /// many contacts of the vehicle over the whole run; min <= max.
+  std::optional<std::int64_t> contacts_min;
+  std::optional<std::int64_t> contacts_max;
+  /// [m] [0, 100]: the mean |p_truth - p_ref| after settle (sblimp-report's
+  /// pos err mean) at most this.
+  std::optional<double> mean_error_m;
+  /// [m] [1e-4, 10], default (unset) 0.05: how recovery is measured for the
+  /// vehicle, checks or not: back within this of the reference...
+  std::optional<double> tolerance_m;
+  /// [s] [0, 3600], default (unset) 5: ...and staying there this long.
+  std::optional<double> hold_s;
+
+  /// No key set.
+  bool empty() const;
+  /// This block with every key that `over` sets taken from `over`.
+  Expectations OverriddenBy(const Expectations& over) const;
+};
+
 struct VehicleEntry {
   std::uint16_t id = 0;
   std::string type;                  ///< "" when none
@@ -147,6 +188,7 @@ struct VehicleEntry {
   /// is not told. lift_loss_at_s < 0: none.
   double lift_loss_at_s = -1;
   double lift_loss_g = 0;  ///< [g] [0, 100]: a leak never adds lift
+  Expectations expect;     ///< the top level's, overridden by its own
   int line = 0;                      ///< where the entry starts, for later errors
   /// Where start.p_W_m is written (1-based line and column), so a check
   /// made later against the world (physics::CheckSwarmAgainstWorld) points
@@ -184,6 +226,7 @@ struct SwarmConfig {
   /// outage, and the verdict names it).
   bool recorder_restart_on_failure = true;
   VerdictTolerance verdict;
+  Expectations expect;  ///< the top-level block as written (each vehicle's is resolved)
   const VehicleEntry* Find(std::uint16_t id) const;
 };
 

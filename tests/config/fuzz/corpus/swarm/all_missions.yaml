@@ -2,6 +2,7 @@ world: w.yaml
 geofence: {min_W_m: [-4.5, -3.5, 0.3], max_W_m: [4.5, 3.5, 2.7]}
 recorder: {restart: never}
 verdict: {missed_ticks_max: 3, lost_samples_max: 10, recorder_restarts_max: 1}
+expect: {recovered_within_s: 30, max_excursion_m: 0.6, contacts_min: 0, contacts_max: 4, mean_error_m: 0.05, tolerance_m: 0.05, hold_s: 5}
 all: {params: {body.L_b_m: 0.35}, restart: on-failure}
 types:
   heavy: {params: {body.mass_kg: 0.065}, true: {drag: {linear_Nspm: 0.02}}}
@@ -24,4 +25,5 @@ vehicles:
   - id: 6
     start: {p_W_m: [0, 1, 1.5]}
     lift_loss: {at_s: 10, mass_g: 2}
+    expect: {contacts_min: 1, hold_s: 0}
     mission: {land: {}}

@@ -58,7 +58,8 @@ struct ExpectationResult {
   std::string measured;  ///< "12.40 s", "never recovered", "-" (could not measure)
   bool passed = false;
   std::string why;  ///< for a failure: what was measured against what, and why
-  /// "  vehicle 1  recovered_within_s  30 s  measured 12.40 s  pass"
+  /// "  vehicle 1  recovered_within_s  <= 30 s  measured 12.40 s  pass", one
+  /// line; a failure ends "FAIL: WHY".
   std::string Line() const;
   /// The verdict's reason: "expectation failed: vehicle 1 recovered_within_s 30 s: WHY"
   std::string Reason() const;
