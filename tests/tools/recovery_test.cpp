@@ -121,7 +121,7 @@ TEST(Recovery, NeverWhenTheRunEndsFirstOrTheVehicleNeverGetsBack) {
     r.Fly(1, 20.0, Bump(10.0, 17.0));  // back at 17 s: 3 s before the end, hold 5 s
     r.Contact(1, 10.0, sblimp_BODY_KIND_VEHICLE, 2);
     r.Fly(2, 20.0, Bump(10.0, 99.0));  // never back
-    r.Contact(2, 10.0, sblimp_BODY_KIND_VEHICLE, 1);
+    r.Contact(2, 10.0, sblimp_BODY_KIND_VEHICLE, 1, 0.002, 0.2, true);  // as sblimp-sim sends it
   }
   const record::RecordDb db(path);
   const RecoveryEpisode ended = ScoreRecovery(db, 1, RecoveryOptions{}).episodes.at(0);
@@ -138,6 +138,10 @@ TEST(Recovery, NeverWhenTheRunEndsFirstOrTheVehicleNeverGetsBack) {
             std::string::npos)
       << lost.unrecovered_why;
   EXPECT_NEAR(lost.max_excursion_m, 0.3, kTol);
+  const VehicleRecovery two = ScoreRecovery(db, 2, RecoveryOptions{});
+  EXPECT_EQ(two.contacts.at(0).other_kind, "vehicle");
+  EXPECT_EQ(two.contacts.at(0).other_id, 1);  // the other, not itself, whichever side it is
+  EXPECT_EQ(ScoreRecovery(db, 1, RecoveryOptions{}).contacts.at(0).other_id, 2);
 
   const RunScore run = ScoreRecording(db, ScoreOptions{});
   const std::string json = SummaryJson(run);

@@ -61,16 +61,19 @@ class SyntheticRecording {
   }
 
   /// One ContactEvent row of vehicle `id` at t_s.
+  /// as_b: written as a world that sends both vehicles the same (a, b)
+  /// does for its second vehicle: the other as body_a, this one as body_b.
   void Contact(std::uint16_t id, double t_s, sblimp_BodyKind other_kind, std::uint32_t other_id,
-               double impulse_Ns = 0.002, double normal_speed_mps = 0.2) {
+               double impulse_Ns = 0.002, double normal_speed_mps = 0.2, bool as_b = false) {
+    const std::string self = "0, " + std::to_string(id);
+    const std::string other = std::to_string(static_cast<int>(other_kind)) + ", " + std::to_string(other_id);
     ++contacts_;
     Exec("INSERT INTO ContactEvent (recv_ns, writer, seq, stamp_ns, vehicle_id, contact_id, "
          "body_a_kind, body_a_id, body_b_kind, body_b_id, normal_speed_mps, impulse_Ns) VALUES "
          "(0, 'c', " + std::to_string(contacts_) + ", " +
          std::to_string(static_cast<std::int64_t>(t_s * 1e9 + 0.5)) + ", " + std::to_string(id) +
-         ", " + std::to_string(contacts_) + ", 0, " + std::to_string(id) + ", " +
-         std::to_string(static_cast<int>(other_kind)) + ", " + std::to_string(other_id) + ", " +
-         Num(normal_speed_mps) + ", " + Num(impulse_Ns) + ")");
+         ", " + std::to_string(contacts_) + ", " + (as_b ? other : self) + ", " +
+         (as_b ? self : other) + ", " + Num(normal_speed_mps) + ", " + Num(impulse_Ns) + ")");
   }
 
   void Exec(const std::string& sql) {

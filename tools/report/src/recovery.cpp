@@ -169,7 +169,7 @@ VehicleRecovery ScoreRecovery(const record::RecordDb& db, std::uint16_t vehicle,
     // still gives its contacts, with NaN where a field is missing.
     std::string columns = "stamp_ns";
     const char* const kOptional[] = {"contact_id", "body_b_kind", "body_b_id", "impulse_Ns",
-                                     "normal_speed_mps"};
+                                     "normal_speed_mps", "body_a_kind", "body_a_id"};
     for (const char* column : kOptional)
       columns += std::string(", ") + (detail::HasColumn(db, "ContactEvent", column) ? column : "NULL");
     detail::Query q(db, "SELECT " + columns +
@@ -179,8 +179,14 @@ VehicleRecovery ScoreRecovery(const record::RecordDb& db, std::uint16_t vehicle,
       ContactRecord c;
       c.t_s = static_cast<double>(q.Int64(0) - origin_ns) * 1e-9;
       c.contact_id = q.IsNull(1) ? 0 : static_cast<std::uint64_t>(q.Int64(1));
-      c.other_kind = q.IsNull(2) ? "?" : KindName(q.Int64(2));
-      c.other_id = q.IsNull(3) ? -1 : q.Int64(3);
+      // The other body is body_b (ContactEvent's contract: the vehicle is
+      // body_a); a world that sends both vehicles of a contact the same
+      // (a, b) names this vehicle as body_b, and then the other is body_a.
+      const bool self_is_b = !q.IsNull(2) && !q.IsNull(3) && q.Int64(2) == sblimp_BODY_KIND_VEHICLE &&
+                             q.Int64(3) == vehicle && !q.IsNull(6) && !q.IsNull(7);
+      const int kind = self_is_b ? 6 : 2, id = self_is_b ? 7 : 3;
+      c.other_kind = q.IsNull(kind) ? "?" : KindName(q.Int64(kind));
+      c.other_id = q.IsNull(id) ? -1 : q.Int64(id);
       c.impulse_Ns = q.Double(4);
       c.normal_speed_mps = q.Double(5);
       r.contacts.push_back(c);

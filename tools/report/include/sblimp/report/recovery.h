@@ -4,8 +4,9 @@
 /// off its reference and how long it took to get back.
 ///
 /// Inputs: a recording (any run, sim or real): the vehicle's ContactEvent
-/// rows (stamp_ns, contact_id, body_b_kind, body_b_id, impulse_Ns,
-/// normal_speed_mps; columns the recording lacks read as NaN), and its
+/// rows (stamp_ns, contact_id, body_a/body_b kind and id, impulse_Ns,
+/// normal_speed_mps; columns the recording lacks read as NaN; the other
+/// body is body_b, or body_a where body_b is the vehicle itself), and its
 /// position error |p_truth - p_ref| (2-norm, [m]) at every joined
 /// (GroundTruth, FullStateSetpoint) stamp, joined as ScoreRecording joins
 /// them (report.h: exact stamp_ns; the first GroundTruth and the last
