@@ -1,9 +1,12 @@
-# The README's main job: six blimps in the room (floor, ceiling, four
+# The README's main job: eight blimps in the room (floor, ceiling, four
 # walls), in lockstep: two circles at the paper's 0.1 m/s and one at
 # 0.31 m/s, a helix whose speed ramps up while it climbs, a waypoint
 # patrol and a hover. One blimp carries 2 g more than its agent believes,
 # and one loses 2 g of lift to a helium leak at 40 s; both are absorbed by
-# the agent's lift estimate.
+# the agent's lift estimate. Two more cross the room above the others at
+# the paper's collision speed of 0.25 m/s, one 2 s behind the other:
+# their balloons collide over the middle at about 9 s, bounce, and both
+# are back on their paths within 30 s (the report's recovery table).
 world: ../worlds/room.yaml
 geofence: {min_W_m: [-4.5, -3.5, 0.3], max_W_m: [4.5, 3.5, 2.7]}
 all:
@@ -36,3 +39,11 @@ vehicles:
     start: {p_W_m: [0, -2.8, 1.2]}
     lift_loss: {at_s: 40, mass_g: 2}
     mission: {hover: {p_W_m: [0, -2.8, 1.2]}}
+  - id: 7
+    start: {p_W_m: [-2.5, 0, 2.3]}
+    mission: {waypoints: {points_W_m: [[-2.5, 0, 2.3], [2.5, 0, 2.3]], cruise_speed_mps: 0.25}}
+    expect: {contacts_min: 1, recovered_within_s: 30}
+  - id: 8
+    start: {p_W_m: [0, -3, 2.3]}
+    mission: {waypoints: {points_W_m: [[0, -3, 2.3], [0, 2.5, 2.3]], cruise_speed_mps: 0.25}}
+    expect: {contacts_min: 1, recovered_within_s: 30}
