@@ -1,7 +1,7 @@
 # Scenario tests: the paper's experiments flown end to end through
 # sblimp-launch (world, agent processes, recorder) and scored from the
 # recording. Label "scenario": Release only (ASan runs "unit"). DDS
-# domains 130, 140..149 and 190..192.
+# domains 130..134, 140..149 and 190..192.
 find_package(SQLite3 REQUIRED)
 sblimp_add_gtest(NAME scenario_test SOURCES scenario_test.cpp
   LIBS sblimp_report sblimp_record SQLite::SQLite3 sblimp_test_cpu_share LABELS "scenario;dds" DDS_DOMAIN 140)

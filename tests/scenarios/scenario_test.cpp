@@ -4,6 +4,7 @@
 // scored by sblimp-report's library. Each case has its own DDS domain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "sblimp.h"
 
 #include "sblimp/record/record_db.h"
+#include "sblimp/report/recovery.h"
 #include "sblimp/report/report.h"
 
 namespace {
@@ -434,7 +436,7 @@ TEST(Scenario, KilledRecorderIsRestartedAndItsOutageNamed) {
 // blimp flies on (no latch, no watchdog, nothing lost, no missed tick),
 // the run is clean, and every refusal is counted where the report shows it.
 TEST(Scenario, HostilePublisherTakesNoBlimpDown) {
-  const int offset = -10;  // domain 130: 140..149 and 190..192 are taken
+  const int offset = -10;  // domain 130: 131..134, 140..149 and 190..192 are taken
   const int domain = Domain(offset);
   const fs::path dir = fs::path(SBLIMP_SCENARIO_WORK) / "hostile";
   fs::remove_all(dir);  // before the watcher starts: it must not see an older run
@@ -467,4 +469,124 @@ TEST(Scenario, HostilePublisherTakesNoBlimpDown) {
       EXPECT_NE(r.find(counter), std::string::npos) << "vehicle " << id << ": " << r;
   }
   std::printf("hostile publisher: %s\n", ReadText(dir.string() + "-chaos.log").c_str());
+}
+
+// ---- Collision recovery (the issue "Collision recovery tests") ----
+// Each flies a swarm file whose `expect:` block says what the run must
+// show; sblimp-launch checks it and fails the verdict (exit 1) when one is
+// not met. The tests read the recovery from the recording again with the
+// scorer's defaults (0.05 m, held 5 s) and print the figures.
+
+// [m/s] the vehicle's ground-truth speed 0.1 s before t_s: how fast it flew into
+// what it hit (at the contact's own stamp the bounce has begun).
+double SpeedAt(const sblimp::record::RecordDb& db, std::uint16_t id, double t_s) {
+  double speed_mps = std::nan("");
+  db.ForEachRow("GroundTruth", id, {"stamp_ns", "v_WB_W_x", "v_WB_W_y", "v_WB_W_z"},
+                [&](const std::vector<double>& r) {
+                  if (r[0] * 1e-9 > t_s - 0.1) return false;
+                  speed_mps = std::sqrt(r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+                  return true;
+                });
+  return speed_mps;
+}
+
+// Every vehicle's episodes, printed; all recovered within `within_s`.
+void ExpectAllRecovered(const fs::path& dir, const std::string& what, int vehicles,
+                        double within_s) {
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  for (int id = 1; id <= vehicles; ++id) {
+    const sblimp::report::VehicleRecovery r =
+        sblimp::report::ScoreRecovery(db, static_cast<std::uint16_t>(id), {});
+    EXPECT_FALSE(r.episodes.empty()) << what << ": vehicle " << id << " never collided";
+    for (const sblimp::report::RecoveryEpisode& e : r.episodes) {
+      EXPECT_TRUE(e.recovered) << what << ": vehicle " << id << ": " << e.unrecovered_why;
+      EXPECT_LE(e.recovery_s, within_s) << what << ": vehicle " << id;
+      std::printf("%s: vehicle %d hit at %.2f s flying %.3f m/s (%d contact events), thrown %.3f m, "
+                  "back within 0.05 m after %.2f s\n",
+                  what.c_str(), id, e.first_contact_s,
+                  SpeedAt(db, static_cast<std::uint16_t>(id), e.first_contact_s), e.contacts,
+                  e.max_excursion_m, e.recovery_s);
+    }
+    double fastest_mps = 0;
+    for (const sblimp::report::ContactRecord& c : r.contacts)
+      fastest_mps = std::max(fastest_mps, c.normal_speed_mps);
+    std::printf("%s: vehicle %d fastest contact %.3f m/s normal\n", what.c_str(), id, fastest_mps);
+  }
+}
+
+// The paper's window, as deploy/swarms/window_one.yaml (the README's
+// worked example) states it: the balloon strikes the frame at the paper's
+// 0.25 m/s and the blimp is back on its path within its 30 s (0.05 m is our
+// tolerance). The JUnit report says the same, testcase by testcase.
+TEST(Scenario, WindowFrameHitAndBackOnThePathWithinThirtySeconds) {
+  const fs::path junit = fs::path(SBLIMP_SCENARIO_WORK) / "window.xml";
+  fs::remove(junit);
+  const fs::path dir = Fly("../../deploy/swarms/window_one", 60, -9, "window",
+                           "--junit " + junit.string());
+  ExpectNoMisses(dir);
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("expectations (swarm file): 4 of 4 met"), std::string::npos) << log;
+  ExpectAllRecovered(dir, "window", 1, 30.0);
+  {  // the paper's collision speed: it flew into the frame at its cruise speed
+    sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+    const auto r = sblimp::report::ScoreRecovery(db, 1, {});
+    ASSERT_FALSE(r.contacts.empty());
+    EXPECT_NEAR(SpeedAt(db, 1, r.contacts.front().t_s), 0.25, 0.03);
+  }
+  const std::string xml = ReadText(junit);
+  EXPECT_NE(xml.find("<testsuite name=\"sblimp."), std::string::npos) << xml;
+  EXPECT_NE(xml.find("failures=\"0\""), std::string::npos) << xml;
+  for (const char* key : {"recovered_within_s", "max_excursion_m", "contacts_min", "mean_error_m"})
+    EXPECT_NE(xml.find(std::string("name=\"") + key + "\""), std::string::npos) << key << "\n" << xml;
+}
+
+// The same window with an expectation the blimp cannot meet (back within
+// 2 s): the run fails, the verdict names the expectation with its measured
+// value, and the JUnit report has the failed testcase.
+TEST(Scenario, AnUnmetRecoveryExpectationFailsTheRun) {
+  const fs::path junit = fs::path(SBLIMP_SCENARIO_WORK) / "window_strict.xml";
+  fs::remove(junit);
+  const fs::path dir = Fly("window_strict", 30, -6, "", "--junit " + junit.string(), 1);
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("verdict: FAILED: expectation failed: vehicle 1 recovered_within_s 2 s"),
+            std::string::npos) << log;
+  const std::string xml = ReadText(junit);
+  EXPECT_NE(xml.find("<failure"), std::string::npos) << xml;
+  EXPECT_EQ(xml.find("failures=\"0\""), std::string::npos) << xml;
+}
+
+// Two blimps on crossing paths at 0.25 m/s collide near the crossing; both
+// are back on their paths within 30 s.
+TEST(Scenario, CrossingBlimpsCollideAndBothRecover) {
+  const fs::path dir = Fly("crossing_pair", 60, -8);
+  ExpectNoMisses(dir);
+  ExpectAllRecovered(dir, "crossing pair", 2, 30.0);
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  bool hit_each_other = false;
+  for (const auto& c : sblimp::report::ScoreRecovery(db, 1, {}).contacts)
+    hit_each_other |= c.other_kind == "vehicle" && c.other_id == 2;
+  EXPECT_TRUE(hit_each_other) << "vehicle 1's contacts do not include vehicle 2";
+}
+
+// Ten blimps on crossing circles among the pillars: every one collides and
+// recovers within 30 s, none leaves the room (its ground truth stays inside
+// the pillars world's walls), none latches off or is stopped (a clean
+// verdict).
+TEST(Scenario, TenBlimpsOnCrossingCirclesAmongPillarsAllRecover) {
+  const fs::path dir = Fly("pillars_crossing", 72, -7);
+  ExpectNoMisses(dir);
+  const std::string log = ReadText(dir.string() + ".log");
+  EXPECT_NE(log.find("verdict: clean"), std::string::npos) << log;
+  ExpectAllRecovered(dir, "ten among pillars", 10, 30.0);
+  sblimp::record::RecordDb db((dir / "recording.sqlite").string());
+  for (std::uint16_t id = 1; id <= 10; ++id) {
+    std::int64_t outside = 0, rows = 0;
+    db.ForEachRow("GroundTruth", id, {"p_WB_x", "p_WB_y", "p_WB_z"}, [&](const std::vector<double>& p) {
+      ++rows;  // pillars.yaml's room: the walls' inner faces, floor and ceiling
+      if (std::abs(p[0]) > 6.0 || std::abs(p[1]) > 5.0 || p[2] < 0.0 || p[2] > 3.0) ++outside;
+      return true;
+    });
+    EXPECT_GT(rows, 7000) << id;
+    EXPECT_EQ(outside, 0) << "vehicle " << id << " left the room";
+  }
 }
