@@ -104,6 +104,25 @@ struct BalloonShape {
   double semi_axis_z_m = 0.19;
 };
 
+/// The gondola: the Crazyflie 2.1 with its rotor arms and prop guards, as a
+/// collision shape only (a cylinder about z_B). It changes no mass, inertia,
+/// centre of mass or force: those are VehicleBody's and the model's. The
+/// numbers are the Crazyflie 2.1's published size (Bitcraze: 92 x 92 x 29 mm,
+/// motor to motor 92 mm diagonally, i.e. XFrameGeometry::arm_m = 0.046 m)
+/// with 45 mm propellers and their guards (docs/model.md, 3-D vehicle set).
+struct GondolaShape {
+  /// [m] 0.13 m across the prop guards: a rotor 0.046 m out plus a 0.0225 m
+  /// propeller and the guard ring reach 0.071 m on the diagonals and 0.058 m
+  /// along x and y; 0.065 m is the cylinder between the two.
+  double radius_m = 0.065;
+  /// [m] 0.035 m tall: the frame's 29 mm plus the guards' lip and the
+  /// battery strap under the board.
+  double half_height_m = 0.0175;
+  /// [m] the cylinder's centre above the COM along z_B: the rotor plane
+  /// (XFrameGeometry::a_z_m's default), around which the frame is built.
+  double center_z_m = -0.01;
+};
+
 /// Air drag on the 3-D vehicle, relative to the air (wind).
 struct VehicleDrag {
   double linear_Nspm = 0.01;       ///< linear term, all axes
@@ -164,6 +183,7 @@ struct VehicleParams {
   VehicleBody body;
   Buoyancy buoyancy;
   BalloonShape balloon;
+  GondolaShape gondola;
   VehicleDrag drag;
   AddedMass added_mass;
   XFrameGeometry geometry;
