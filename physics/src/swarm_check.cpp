@@ -37,11 +37,21 @@ std::string Outside(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
   return "";
 }
 
-std::string ShapeOf(const core::VehicleParams& p) {
+// The part of a vehicle that overlaps, with the numbers that place it.
+std::string ShapeOf(const core::VehicleParams& p, VehiclePart part) {
   std::ostringstream out;
+  if (part == VehiclePart::kGondola) {
+    out << "its gondola (" << 2 * p.gondola.radius_m << " m across, " << 2 * p.gondola.half_height_m
+        << " m tall, centred " << p.gondola.center_z_m << " m above the start)";
+    return out.str();
+  }
   out << "its balloon (semi-axes " << p.balloon.semi_axis_x_m << " x " << p.balloon.semi_axis_y_m
       << " x " << p.balloon.semi_axis_z_m << " m, " << p.body.L_b_m << " m above the start)";
   return out.str();
+}
+
+const char* PartName(VehiclePart part) {
+  return part == VehiclePart::kGondola ? "gondola" : "balloon";
 }
 
 }  // namespace
@@ -108,14 +118,14 @@ std::vector<std::string> SwarmWorldProblems(const SwarmConfig& swarm, const Worl
       const std::string at = o.b.id < world.obstacle_where.size()
                                  ? world.obstacle_where[o.b.id]
                                  : world_name + " obstacle " + std::to_string(o.b.id);
-      add(i, ShapeOf(swarm.vehicles[i].true_params) + " is not clear of " + at + " (" +
+      add(i, ShapeOf(swarm.vehicles[i].true_params, o.part_a) + " is not clear of " + at + " (" +
                  depth.str() + " m deep)");
     } else {
       // Said at the later vehicle: the earlier one was placed first.
       const std::size_t first = index_of.at(o.a.id), second = index_of.at(o.b.id);
       std::ostringstream why;
-      why << ShapeOf(swarm.vehicles[second].true_params) << " is not clear of vehicle "
-          << swarm.vehicles[first].id << "'s (" << Key(first);
+      why << ShapeOf(swarm.vehicles[second].true_params, o.part_b) << " is not clear of vehicle "
+          << swarm.vehicles[first].id << "'s " << PartName(o.part_a) << " (" << Key(first);
       if (swarm.vehicles[first].start_line > 0)
         why << ", line " << swarm.vehicles[first].start_line;
       why << ") (" << depth.str() << " m deep)";

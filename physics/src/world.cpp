@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "bullet.h"
@@ -33,6 +34,64 @@ std::uint32_t CodeOf(const btCollisionObject* o) {
          static_cast<std::uint32_t>(o->getUserIndex());
 }
 
+// The child index of each part in a blimp's compound shape.
+constexpr int kChildBalloon = 0;
+constexpr int kChildGondola = 1;
+
+VehiclePart PartOf(const btCollisionObject* o, int child_index) {
+  if (o->getUserIndex2() != kKindBlimp) return VehiclePart::kNone;
+  return child_index == kChildGondola ? VehiclePart::kGondola : VehiclePart::kBalloon;
+}
+
+// Bullet's clamp on a combined friction (btManifoldResult's MAX_FRICTION).
+constexpr double kMaxCombinedFriction = 10.0;
+
+// A dynamics world that gives every contact point the materials of the two
+// parts it joins, just before the solver reads them. Bullet's own way is
+// its contact-added callback (gContactAddedCallback with
+// CF_CUSTOM_MATERIAL_CALLBACK), a process-wide function pointer that every
+// World would set; this keeps the rule inside the world that owns the
+// bodies, with no global, and gives the same numbers: Bullet multiplies the
+// bodies' restitutions and frictions, here the parts'. A blimp's parts'
+// materials hang on its child shapes (user pointer, a Material owned by
+// the blimp); a body whose shape carries none (an obstacle, or a child of
+// an obstacle's compound) uses its own restitution and friction.
+class MaterialWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+  void solveConstraints(btContactSolverInfo& info) override {
+    const int n = m_dispatcher1->getNumManifolds();
+    for (int i = 0; i < n; ++i) {
+      btPersistentManifold* m = m_dispatcher1->getManifoldByIndexInternal(i);
+      const btCollisionObject* o0 = m->getBody0();
+      const btCollisionObject* o1 = m->getBody1();
+      // Only a blimp's parts differ from its body's material.
+      if (o0->getUserIndex2() != kKindBlimp && o1->getUserIndex2() != kKindBlimp) continue;
+      for (int j = 0; j < m->getNumContacts(); ++j) {
+        btManifoldPoint& pt = m->getContactPoint(j);
+        const Material a = MaterialOf(o0, pt.m_index0);
+        const Material b = MaterialOf(o1, pt.m_index1);
+        pt.m_combinedRestitution = a.restitution * b.restitution;
+        pt.m_combinedFriction = std::min(a.friction * b.friction, kMaxCombinedFriction);
+      }
+    }
+    btDiscreteDynamicsWorld::solveConstraints(info);
+  }
+
+ private:
+  static Material MaterialOf(const btCollisionObject* o, int child_index) {
+    const btCollisionShape* shape = o->getCollisionShape();
+    if (shape->isCompound() && child_index >= 0) {
+      const auto* compound = static_cast<const btCompoundShape*>(shape);
+      if (child_index < compound->getNumChildShapes())
+        if (const void* part = compound->getChildShape(child_index)->getUserPointer())
+          return *static_cast<const Material*>(part);
+    }
+    return Material{o->getRestitution(), o->getFriction()};
+  }
+};
+
 void ConfigureContacts(btRigidBody* body, const Material& m) {
   body->setRestitution(m.restitution);
   body->setFriction(m.friction);
@@ -55,6 +114,8 @@ Status WorldParams::Validate() const {
     return Status::Reject("contact_release_m", "must be finite and >= 0");
   if (!std::isfinite(balloon_margin_m) || balloon_margin_m <= 0)
     return Status::Reject("balloon_margin_m", "must be finite and > 0");
+  if (!std::isfinite(gondola_margin_m) || gondola_margin_m <= 0)
+    return Status::Reject("gondola_margin_m", "must be finite and > 0");
   return Status::Ok();
 }
 
@@ -64,7 +125,10 @@ struct World::Impl {
     BlimpId id;
     core::VehicleModel model;
     std::unique_ptr<btMultiSphereShape> ellipsoid;
+    std::unique_ptr<btCylinderShapeZ> gondola;
     std::unique_ptr<btCompoundShape> shape;
+    // Each part's material, reached from its child shape's user pointer.
+    Material balloon_material, gondola_material;
     std::unique_ptr<btRigidBody> body;
     Eigen::Vector4d u_cmd_N = Eigen::Vector4d::Zero();
     Eigen::Vector4d thrust_N = Eigen::Vector4d::Zero();
@@ -86,6 +150,8 @@ struct World::Impl {
     btVector3 point_sum, normal_sum;  // normal from b toward a
     int points;
     double impulse_Ns;
+    double deepest_m;  // the smallest distance of a touching point
+    VehiclePart part_a, part_b;  // the parts at that point
   };
 
   WorldParams params;
@@ -98,7 +164,7 @@ struct World::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::unique_ptr<MaterialWorld> world;
 
   std::vector<std::unique_ptr<Blimp>> blimps;  // stepped in this order
   std::map<BlimpId, std::size_t> index_of;
@@ -112,8 +178,8 @@ struct World::Impl {
     dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-    world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                      solver.get(), config.get());
+    world = std::make_unique<MaterialWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                            config.get());
     world->setGravity(btVector3(0, 0, 0));  // gravity is in core's Wrench
     btContactSolverInfo& info = world->getSolverInfo();
     info.m_numIterations = p.solver_iterations;
@@ -194,6 +260,8 @@ struct World::Impl {
       acc.b = swap ? o0 : o1;
       acc.key = (static_cast<std::uint64_t>(std::min(c0, c1)) << 32) | std::max(c0, c1);
       acc.point_sum = acc.normal_sum = btVector3(0, 0, 0);
+      acc.deepest_m = 0;
+      acc.part_a = acc.part_b = VehiclePart::kNone;
       // m_normalWorldOnB points from body1 toward body0.
       const double sign = swap ? -1.0 : 1.0;
       for (int j = 0; j < m->getNumContacts(); ++j) {
@@ -201,6 +269,13 @@ struct World::Impl {
         const double d = pt.getDistance();
         if (d <= params.contact_release_m) acc.near = true;
         if (d > 0) continue;  // not processed by the solver (threshold 0)
+        if (!acc.touching || d < acc.deepest_m) {
+          // m_index0/1: the child of body0/body1's compound the point is on.
+          const VehiclePart p0 = PartOf(o0, pt.m_index0), p1 = PartOf(o1, pt.m_index1);
+          acc.deepest_m = d;
+          acc.part_a = swap ? p1 : p0;
+          acc.part_b = swap ? p0 : p1;
+        }
         acc.touching = true;
         acc.point_sum += 0.5 * (pt.getPositionWorldOnA() + pt.getPositionWorldOnB());
         acc.normal_sum += sign * pt.m_normalWorldOnB;
@@ -218,6 +293,13 @@ struct World::Impl {
       PairAccum sum = pairs[i];
       std::size_t j = i + 1;
       for (; j < pairs.size() && pairs[j].key == sum.key; ++j) {
+        // The deepest touching point names the parts; a tie keeps the
+        // earlier manifold (Bullet's order), so the choice is reproducible.
+        if (pairs[j].touching && (!sum.touching || pairs[j].deepest_m < sum.deepest_m)) {
+          sum.deepest_m = pairs[j].deepest_m;
+          sum.part_a = pairs[j].part_a;
+          sum.part_b = pairs[j].part_b;
+        }
         sum.touching = sum.touching || pairs[j].touching;
         sum.point_sum += pairs[j].point_sum;
         sum.normal_sum += pairs[j].normal_sum;
@@ -234,6 +316,8 @@ struct World::Impl {
       e.step = steps;
       e.a = RefOf(sum.a);
       e.b = RefOf(sum.b);
+      e.part_a = sum.part_a;
+      e.part_b = sum.part_b;
       const btVector3 p = sum.point_sum / static_cast<double>(sum.points);
       btVector3 nrm = sum.normal_sum;
       if (nrm.length2() > 0) nrm.normalize();
@@ -274,10 +358,19 @@ Status World::AddBlimp(BlimpId id, const core::VehicleParams& true_params, const
     const Status s = init.material.Validate();
     if (!s) return s;
   }
+  if (const Status s = init.gondola_material.Validate(); !s)
+    return Status::Reject(std::string_view(s.field()) == "material.restitution"
+                              ? "gondola_material.restitution"
+                              : "gondola_material.friction",
+                          s.reason());
   const auto& bal = true_params.balloon;
   if (!(w.params.balloon_margin_m <
         std::min({bal.semi_axis_x_m, bal.semi_axis_y_m, bal.semi_axis_z_m})))
     return Status::Reject("true_params.balloon", "semi-axes must exceed balloon_margin_m");
+  const auto& gon = true_params.gondola;
+  if (!(w.params.gondola_margin_m < std::min(gon.radius_m, gon.half_height_m)))
+    return Status::Reject("true_params.gondola",
+                          "radius and half height must exceed gondola_margin_m");
 
   auto b = std::make_unique<Impl::Blimp>(id, true_params);
   // The ellipsoid: a unit sphere scaled to the semi-axes, centred at the
@@ -287,10 +380,30 @@ Status World::AddBlimp(BlimpId id, const core::VehicleParams& true_params, const
   b->ellipsoid = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);
   b->ellipsoid->setLocalScaling(btVector3(bal.semi_axis_x_m, bal.semi_axis_y_m, bal.semi_axis_z_m));
   b->ellipsoid->setMargin(w.params.balloon_margin_m);
-  b->shape = std::make_unique<btCompoundShape>(false, 1);
+  // The gondola: a cylinder about z_B, centred center_z_m above the COM.
+  // btCylinderShape keeps its margin inside the given size. (Bullet finds
+  // a non-polyhedral shape's points on a plane one per step, so a cylinder
+  // landing exactly flat first touches one rim point and tips a little; a
+  // polygonal prism gets several points at once, but the solver's ten
+  // iterations share the impulse among them unevenly and it bounced 3-4 %
+  // above the set restitution. The cylinder's one point bounces at exactly
+  // e.)
+  b->gondola = std::make_unique<btCylinderShapeZ>(
+      btVector3(gon.radius_m, gon.radius_m, gon.half_height_m));
+  b->gondola->setMargin(w.params.gondola_margin_m);
+  b->balloon_material = init.material;
+  b->gondola_material = init.gondola_material;
+  b->ellipsoid->setUserPointer(&b->balloon_material);
+  b->gondola->setUserPointer(&b->gondola_material);
+  // Children in kChildBalloon, kChildGondola order: a contact point's child
+  // index names its part.
+  b->shape = std::make_unique<btCompoundShape>(false, 2);
   b->shape->addChildShape(btTransform(btQuaternion::getIdentity(),
                                       btVector3(0, 0, true_params.body.L_b_m)),
                           b->ellipsoid.get());
+  b->shape->addChildShape(btTransform(btQuaternion::getIdentity(),
+                                      btVector3(0, 0, gon.center_z_m)),
+                          b->gondola.get());
 
   const Eigen::Vector3d& J = b->model.inertia_B_kgm2();
   btRigidBody::btRigidBodyConstructionInfo ci(true_params.body.mass_kg, nullptr, b->shape.get(),
@@ -300,6 +413,8 @@ Status World::AddBlimp(BlimpId id, const core::VehicleParams& true_params, const
   ci.m_angularDamping = 0;
   ci.m_additionalDamping = false;
   b->body = std::make_unique<btRigidBody>(ci);
+  // The body's own material is the balloon's (Bullet's default rule for
+  // anything that asks the body); MaterialWorld sets each point's per part.
   ConfigureContacts(b->body.get(), init.material);
   // Core's Euler dynamics carry the gyroscopic term explicitly (applied as
   // a torque each step); Bullet's implicit one would differ.
@@ -463,14 +578,25 @@ std::vector<Overlap> World::Overlaps() {
     const btCollisionObject* o0 = m->getBody0();
     const btCollisionObject* o1 = m->getBody1();
     double deepest = 1.0;
-    for (int j = 0; j < m->getNumContacts(); ++j)
-      deepest = std::min(deepest, static_cast<double>(m->getContactPoint(j).getDistance()));
+    VehiclePart p0 = VehiclePart::kNone, p1 = VehiclePart::kNone;
+    for (int j = 0; j < m->getNumContacts(); ++j) {
+      const btManifoldPoint& pt = m->getContactPoint(j);
+      if (pt.getDistance() >= deepest) continue;
+      deepest = pt.getDistance();
+      p0 = PartOf(o0, pt.m_index0);
+      p1 = PartOf(o1, pt.m_index1);
+    }
     if (deepest > 0) continue;
     const std::uint32_t c0 = CodeOf(o0), c1 = CodeOf(o1);
     const std::uint64_t key = (static_cast<std::uint64_t>(std::min(c0, c1)) << 32) | std::max(c0, c1);
+    const bool first = found.count(key) == 0;
     Overlap& o = found[key];
     o.a = w.RefOf(c0 < c1 ? o0 : o1);
     o.b = w.RefOf(c0 < c1 ? o1 : o0);
+    if (first || -deepest > o.depth_m) {
+      o.part_a = c0 < c1 ? p0 : p1;
+      o.part_b = c0 < c1 ? p1 : p0;
+    }
     o.depth_m = std::max(o.depth_m, -deepest);
   }
   std::vector<Overlap> out;

@@ -97,6 +97,17 @@ TEST(SwarmCheck, AStartBelowTheFloorIsRefused) {
       << p;
 }
 
+TEST(SwarmCheck, AGondolaInTheFloorIsRefused) {
+  // The COM 0.02 m above the floor (below the geofence too): the point is
+  // clear of the floor, the Crazyflie hanging 0.0275 m below it is not.
+  const std::string p = Problems("[1, 0, 0.02]");
+  EXPECT_NE(p.find("vehicles[1].start.p_W_m: its gondola (0.13 m across, 0.035 m tall, centred "
+                   "-0.01 m above the start) is not clear of w.yaml:4:5: obstacles[0].floor"),
+            std::string::npos)
+      << p;
+  EXPECT_EQ(p.find("at or below the floor"), std::string::npos) << p;
+}
+
 TEST(SwarmCheck, AStartInsideABoxIsRefused) {
   const std::string p = Problems("[2, 2, 1]");
   EXPECT_NE(p.find("s.yaml:6:28: vehicles[1].start.p_W_m: its balloon (semi-axes 0.4 x 0.4 x "
@@ -121,16 +132,23 @@ TEST(SwarmCheck, ShapesNotPointsAreChecked) {
 TEST(SwarmCheck, TwoBlimpsOverlappingAreRefusedAtTheSecond) {
   const std::string same = Problems("[0, 0, 1.2]");
   EXPECT_NE(same.find("s.yaml:6:28: vehicles[1].start.p_W_m: its balloon (semi-axes 0.4 x 0.4 x "
-                      "0.19 m, 0.35 m above the start) is not clear of vehicle 1's "
+                      "0.19 m, 0.35 m above the start) is not clear of vehicle 1's balloon "
                       "(vehicles[0].start.p_W_m, line 5)"),
             std::string::npos)
       << same;
   // 0.7 m apart: the balloons' 0.4 m semi-axes still overlap; 0.9 m apart they do not.
   EXPECT_NE(Problems("[0.7, 0, 1.2]").find("vehicle 1's"), std::string::npos);
   EXPECT_EQ(Problems("[0.9, 0, 1.2]"), "");
-  // Stacked: 0.19 m semi-axes overlap at 0.3 m, not at 0.45 m.
+  // Stacked: 0.19 m semi-axes overlap at 0.3 m. The upper one's gondola
+  // (its bottom 0.0275 m below its COM) hangs into the lower one's balloon
+  // (its top 0.54 m above its COM) until 0.5675 m apart.
   EXPECT_NE(Problems("[0, 0, 1.5]").find("vehicle 1's"), std::string::npos);
-  EXPECT_EQ(Problems("[0, 0, 1.65]"), "");
+  const std::string stacked = Problems("[0, 0, 1.65]");
+  EXPECT_NE(stacked.find("vehicles[1].start.p_W_m: its gondola (0.13 m across, 0.035 m tall, "
+                         "centred -0.01 m above the start) is not clear of vehicle 1's balloon"),
+            std::string::npos)
+      << stacked;
+  EXPECT_EQ(Problems("[0, 0, 1.78]"), "");
 }
 
 TEST(SwarmCheck, TheShapeIsTheVehiclesOwn) {

@@ -305,6 +305,9 @@ TEST(World, RejectsBadInput) {
   WorldParams bad_threshold;
   bad_threshold.restitution_threshold_mps = kNaN;
   EXPECT_THROW(World{bad_threshold}, std::invalid_argument);
+  WorldParams bad_margin;
+  bad_margin.gondola_margin_m = 0;
+  EXPECT_THROW(World{bad_margin}, std::invalid_argument);
 
   World world;
   const core::VehicleParams p;
@@ -323,6 +326,15 @@ TEST(World, RejectsBadInput) {
   BlimpInit bad_material;
   bad_material.material.restitution = 2;
   EXPECT_STREQ(world.AddBlimp(2, p, bad_material).field(), "material.restitution");
+  BlimpInit bad_gondola_material;
+  bad_gondola_material.gondola_material.restitution = -0.1;
+  EXPECT_STREQ(world.AddBlimp(2, p, bad_gondola_material).field(),
+               "gondola_material.restitution");
+  bad_gondola_material.gondola_material = Material{0.5, kNaN};
+  EXPECT_STREQ(world.AddBlimp(2, p, bad_gondola_material).field(), "gondola_material.friction");
+  core::VehicleParams flat_gondola;  // valid for core, thinner than the margin
+  flat_gondola.gondola.half_height_m = 0.002;
+  EXPECT_STREQ(world.AddBlimp(2, flat_gondola, BlimpInit{}).field(), "true_params.gondola");
   EXPECT_EQ(world.BlimpIds().size(), 1u);
 
   EXPECT_STREQ(world.SetRotorCommand(99, Eigen::Vector4d::Zero()).field(), "id");
@@ -368,10 +380,17 @@ TEST(World, OverlapsReportsTouchingShapesWithoutStepping) {
   EXPECT_EQ(overlaps[0].b.kind, BodyRef::Kind::kBlimp);
   EXPECT_EQ(overlaps[0].b.id, 2u);
   EXPECT_NEAR(overlaps[0].depth_m, 0.1, 0.02);  // 0.8 m of semi-axes at 0.7 m
+  EXPECT_EQ(overlaps[0].part_a, VehiclePart::kBalloon);
+  EXPECT_EQ(overlaps[0].part_b, VehiclePart::kBalloon);
   EXPECT_EQ(overlaps[1].a.id, 3u);
   EXPECT_EQ(overlaps[1].b.kind, BodyRef::Kind::kObstacle);
   EXPECT_EQ(overlaps[1].b.id, floor);
-  EXPECT_NEAR(overlaps[1].depth_m, p.balloon.semi_axis_z_m, 0.02);
+  // Its balloon is half in the floor, its gondola (L_b below the balloon's
+  // centre) wholly: the deepest point, and the part, are the gondola's.
+  EXPECT_EQ(overlaps[1].part_a, VehiclePart::kGondola);
+  EXPECT_EQ(overlaps[1].part_b, VehiclePart::kNone);
+  EXPECT_NEAR(overlaps[1].depth_m,
+              p.body.L_b_m - p.gondola.center_z_m + p.gondola.half_height_m, 1e-6);
   EXPECT_EQ(world.steps(), 0);
   // Apart, nothing overlaps.
   World apart;

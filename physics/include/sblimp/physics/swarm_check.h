@@ -16,10 +16,11 @@
 /// and its collision shape, placed at the start with the start's yaw, must
 /// be clear of every obstacle and of every other vehicle's shape. The shapes
 /// are the World's own (physics/world.h: the balloon ellipsoid with the
-/// vehicle's true semi-axes, L_b above the COM), built in a World made from
+/// vehicle's true semi-axes, L_b above the COM, and the gondola's cylinder),
+/// built in a World made from
 /// the world file exactly as Simulation makes it, and tested by Bullet's
 /// collision detection (World::Overlaps): touching counts as a contact, as
-/// it does in flight. Every vehicle of the file is checked, real ones too:
+/// it does in flight; a problem names the part pressed in deepest. Every vehicle of the file is checked, real ones too:
 /// their starts say where they stand in the room.
 
 #include <string>

@@ -38,15 +38,24 @@
 /// exactly core's Derivative. Contact impulses see only m (added mass is
 /// not part of collisions yet).
 ///
-/// Collision shape: the balloon, an oblate ellipsoid with the balloon's
-/// semi-axes (a one-sphere btMultiSphereShape with local scaling), centred
-/// at the centre of lift L_b above the COM on z_B; the body's origin is the
-/// COM. Bullet's scaled-sphere support point is exact along the body axes
-/// and approximate in between (it maps the sphere's support, not the
-/// ellipsoid's).
+/// Collision shape: a compound of the vehicle's two parts (VehiclePart),
+/// in the body frame whose origin is the COM; neither changes the mass,
+/// inertia or COM Bullet is given (those are core's):
+///   child 0, the balloon: an oblate ellipsoid with the balloon's semi-axes
+///     (a one-sphere btMultiSphereShape with local scaling), centred at the
+///     centre of lift L_b above the COM on z_B. Bullet's scaled-sphere
+///     support point is exact along the body axes and approximate in
+///     between (it maps the sphere's support, not the ellipsoid's);
+///   child 1, the gondola: the Crazyflie with its prop guards, a cylinder
+///     about z_B (core::GondolaShape: radius, half height, centre height
+///     above the COM).
 ///
-/// Restitution and friction: each body carries its Material; Bullet
-/// multiplies the two (see obstacles.h). Contacts are processed only when
+/// Restitution and friction, per part: each blimp part carries its
+/// Material (BlimpInit::material, the balloon; BlimpInit::gondola_material),
+/// each obstacle one. A contact point's restitution is the product of its
+/// two parts' restitutions, likewise friction (Bullet's rule, see
+/// obstacles.h), set on every manifold point just before the solver runs.
+/// Contacts are processed only when
 /// touching (contact processing threshold 0) and penetration is resolved by
 /// split impulse only (threshold 0), so the restitution is the set one and
 /// contacts neither brake early nor add energy. Bullet applies no
@@ -87,6 +96,11 @@ struct WorldParams {
   /// [m] Bullet's collision margin on the balloon shape, > 0, below the
   /// smallest semi-axis.
   double balloon_margin_m = 0.01;
+  /// [m] Bullet's collision margin on the gondola's cylinder, > 0, below
+  /// its radius and half height. Bullet keeps it inside the cylinder (the
+  /// outer surface stays at the given size, edges rounded by the margin),
+  /// so it is small: a rounded edge of 2 mm on a 35 mm tall Crazyflie.
+  double gondola_margin_m = 0.002;
   core::Status Validate() const;
 };
 
@@ -97,7 +111,15 @@ struct BlimpInit {
   Eigen::Vector3d v_W_mps = Eigen::Vector3d::Zero();    ///< [m/s] COM velocity
   Eigen::Vector3d w_B_radps = Eigen::Vector3d::Zero();  ///< [rad/s] body rates
   Material material{0.8, 0.3};  ///< the balloon (Mylar): restitution, friction
+  /// The gondola's prop guards (moulded plastic): restitution, friction.
+  /// An estimate, not a measurement: a stiff plastic part dropped on a hard
+  /// floor rebounds at about half its speed; plastic on wood or concrete
+  /// slides at mu of about 0.4.
+  Material gondola_material{0.5, 0.4};
 };
+
+/// Which part of a vehicle a contact touched (kNone: the body is an obstacle).
+enum class VehiclePart : std::uint8_t { kNone, kBalloon, kGondola };
 
 /// One body of a contact.
 struct BodyRef {
@@ -118,6 +140,13 @@ struct ContactEvent {
   /// a is the blimp of a blimp-obstacle pair, and the blimp added first of
   /// a blimp-blimp pair.
   BodyRef a, b;
+  /// The part of a and of b at the deepest touching point of the step the
+  /// contact began in (kNone for an obstacle). A contact is per pair of
+  /// bodies, so one that touches both parts (a blimp lying on its side
+  /// across a floor) is one event, named for the part pressed in deepest;
+  /// a later touch of the other part after the pair has let go is a new
+  /// event with its own part.
+  VehiclePart part_a = VehiclePart::kNone, part_b = VehiclePart::kNone;
   Eigen::Vector3d point_W_m = Eigen::Vector3d::Zero();  ///< [m] mean of the touching points
   Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();  ///< unit, from b toward a
   /// [m/s] speed at which the points approached along the normal, before
@@ -134,6 +163,8 @@ struct Overlap {
   /// a is the blimp of a blimp-obstacle pair, and the blimp added first of
   /// a blimp-blimp pair.
   BodyRef a, b;
+  /// The parts at the deepest point (as in ContactEvent).
+  VehiclePart part_a = VehiclePart::kNone, part_b = VehiclePart::kNone;
   double depth_m = 0;  ///< [m] >= 0, Bullet's deepest penetration of the pair
 };
 
@@ -151,7 +182,10 @@ class World {
   // ------------------------------------------------------------ setup ---
   /// Adds a blimp with its true parameters. Rejects a duplicate id
   /// ("id"), invalid parameters ("true_params": core::Validate names the
-  /// field) and a non-finite or degenerate initial state ("init.*").
+  /// field), a balloon or gondola smaller than its margin
+  /// ("true_params.balloon", "true_params.gondola"), a bad material
+  /// ("material.*" for the balloon's, "gondola_material.*") and a
+  /// non-finite or degenerate initial state ("init.*").
   core::Status AddBlimp(BlimpId id, const core::VehicleParams& true_params,
                         const BlimpInit& init);
   core::Status AddPlane(const PlaneSpec& spec, ObstacleId* id = nullptr);
