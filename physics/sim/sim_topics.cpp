@@ -13,6 +13,15 @@ sblimp_BodyRef Body(const physics::BodyRef& b) {
   return out;
 }
 
+sblimp_VehiclePart Part(physics::VehiclePart p) {
+  switch (p) {
+    case physics::VehiclePart::kBalloon: return sblimp_VEHICLE_PART_BALLOON;
+    case physics::VehiclePart::kGondola: return sblimp_VEHICLE_PART_GONDOLA;
+    case physics::VehiclePart::kNone: break;
+  }
+  return sblimp_VEHICLE_PART_NONE;
+}
+
 }  // namespace
 
 void ToMocapPose(std::uint16_t vehicle_id, const physics::MocapSample& in, sblimp_MocapPose* out) {
@@ -59,6 +68,8 @@ void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int
   out->normal_W = dds::ToVec3(in.normal_W);
   out->normal_speed_mps = in.closing_speed_mps;
   out->impulse_Ns = in.impulse_Ns;
+  out->part_a = Part(in.part_a);
+  out->part_b = Part(in.part_b);
 }
 
 core::Status FromRotorCommand(const sblimp_RotorCommand& in, double u_min_N, double u_max_N,

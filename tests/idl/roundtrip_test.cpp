@@ -235,6 +235,8 @@ void Fill(sblimp_ContactEvent& s, Filler& f) {
   f.fill(s.normal_W);
   s.normal_speed_mps = f.real();
   s.impulse_Ns = f.real();
+  s.part_a = sblimp_VEHICLE_PART_GONDOLA;
+  s.part_b = sblimp_VEHICLE_PART_NONE;
 }
 void Fill(sblimp_SimStatus& s, Filler& f) {
   s.mode = sblimp_SIM_MODE_FREERUN;

@@ -430,6 +430,70 @@ TEST(Recorder, AppendKeepsTheRowsAndRecordsTheOutage) {
   std::remove(path.c_str());
 }
 
+// A recording from before ContactEvent gained part_a and part_b (appended
+// to the IDL): --append adds the two columns, the old row keeps its values
+// and reads NULL there, and a new sample lands with its parts.
+TEST(Recorder, AppendToAnOlderSchemaAddsTheAppendedColumns) {
+  const dds_domainid_t domain = TestDomain(kAppendOffset);
+  const std::string path = TempFile("older_schema");
+  {
+    sqlite3* old = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &old), SQLITE_OK);
+    const char* sql =
+        "CREATE TABLE ContactEvent (recv_ns INTEGER NOT NULL, source_ns INTEGER, writer TEXT "
+        "NOT NULL, seq INTEGER, stamp_ns INTEGER, vehicle_id INTEGER, contact_id INTEGER, "
+        "body_a_kind INTEGER, body_a_id INTEGER, body_b_kind INTEGER, body_b_id INTEGER, "
+        "point_W_x REAL, point_W_y REAL, point_W_z REAL, normal_W_x REAL, normal_W_y REAL, "
+        "normal_W_z REAL, normal_speed_mps REAL, impulse_Ns REAL);"
+        "INSERT INTO ContactEvent VALUES (1, 1, 'w', 1, 5, 3, 7, 0, 3, 1, 0, 0, 0, 0, 0, 0, 1, "
+        "0.2, 0.01);";
+    ASSERT_EQ(sqlite3_exec(old, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(old);
+  }
+  RecorderOptions options;
+  options.out_path = path;
+  options.domain = domain;
+  options.append = true;
+  dds::Participant world(domain);
+  dds::Topic<sblimp_ContactEvent> topic(world);
+  dds::Publisher pub(world, dds::VehiclePartition(3));
+  dds::Writer<sblimp_ContactEvent> writer(
+      pub, topic, dds::TopicQos<sblimp_ContactEvent>(dds::RunMode::kLockstep));
+  {
+    RecorderThread r(options);
+    ASSERT_TRUE(WaitUntil([&] { return writer.matched_readers() == 1; }));
+    sblimp_ContactEvent e{};
+    e.vehicle_id = 3;
+    e.contact_id = 8;
+    e.body_a = {sblimp_BODY_KIND_VEHICLE, 3};
+    e.body_b = {sblimp_BODY_KIND_OBSTACLE, 0};
+    e.part_a = sblimp_VEHICLE_PART_GONDOLA;
+    e.part_b = sblimp_VEHICLE_PART_NONE;
+    ASSERT_EQ(writer.write(e), DDS_RETCODE_OK);
+    ASSERT_TRUE(WaitUntil([&] { return r.recorder().rows() >= 1; }));
+  }
+  RecordDb db(path);
+  EXPECT_EQ(db.CountRows("ContactEvent", 3), 2);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db.handle(),
+                               "SELECT contact_id, normal_speed_mps, part_a, part_b FROM "
+                               "ContactEvent ORDER BY contact_id",
+                               -1, &q, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);  // the older row
+  EXPECT_EQ(sqlite3_column_int64(q, 0), 7);
+  EXPECT_DOUBLE_EQ(sqlite3_column_double(q, 1), 0.2);
+  EXPECT_EQ(sqlite3_column_type(q, 2), SQLITE_NULL);
+  EXPECT_EQ(sqlite3_column_type(q, 3), SQLITE_NULL);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);  // the new one
+  EXPECT_EQ(sqlite3_column_int64(q, 0), 8);
+  EXPECT_EQ(sqlite3_column_int64(q, 2), sblimp_VEHICLE_PART_GONDOLA);
+  EXPECT_EQ(sqlite3_column_int64(q, 3), sblimp_VEHICLE_PART_NONE);
+  EXPECT_EQ(sqlite3_step(q), SQLITE_DONE);
+  sqlite3_finalize(q);
+  std::remove(path.c_str());
+}
+
 TEST(SampleJson, EscapesTextAndPrintsNonFiniteAsNull) {
   sblimp_EmergencyStop stop{};
   std::strcpy(stop.reason, "a\"b\\c\n");

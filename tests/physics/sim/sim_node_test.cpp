@@ -24,6 +24,7 @@
 #include "sblimp/physics/simulation.h"
 #include "sblimp/physics/world_config.h"
 #include "sim_node.h"
+#include "sim_topics.h"
 
 namespace sblimp::sim {
 namespace {
@@ -66,6 +67,29 @@ bool SameImu(const sblimp_Imu& a, const sblimp_Imu& b) {
          a.vehicle_id == b.vehicle_id && a.gyro_B.x == b.gyro_B.x && a.gyro_B.y == b.gyro_B.y &&
          a.gyro_B.z == b.gyro_B.z && a.accel_B.x == b.accel_B.x &&
          a.accel_B.y == b.accel_B.y && a.accel_B.z == b.accel_B.z;
+}
+
+// The seam's ContactEvent names each body's part as the world does; an
+// obstacle's part is NONE.
+TEST(SimNodeTopics, ContactEventCarriesThePartsOfBothBodies) {
+  physics::ContactEvent c;
+  c.a = {physics::BodyRef::Kind::kBlimp, 4};
+  c.b = {physics::BodyRef::Kind::kBlimp, 9};
+  c.part_a = physics::VehiclePart::kGondola;
+  c.part_b = physics::VehiclePart::kBalloon;
+  c.closing_speed_mps = 0.25;
+  sblimp_ContactEvent s{};
+  ToContactEvent(4, 11, 1'000'000, c, &s);
+  EXPECT_EQ(s.body_a.kind, sblimp_BODY_KIND_VEHICLE);
+  EXPECT_EQ(s.body_b.id, 9u);
+  EXPECT_EQ(s.part_a, sblimp_VEHICLE_PART_GONDOLA);
+  EXPECT_EQ(s.part_b, sblimp_VEHICLE_PART_BALLOON);
+  EXPECT_EQ(s.normal_speed_mps, 0.25);
+  c.b = {physics::BodyRef::Kind::kObstacle, 0};
+  c.part_b = physics::VehiclePart::kNone;
+  ToContactEvent(4, 12, 1'000'000, c, &s);
+  EXPECT_EQ(s.body_b.kind, sblimp_BODY_KIND_OBSTACLE);
+  EXPECT_EQ(s.part_b, sblimp_VEHICLE_PART_NONE);
 }
 
 TEST(SimNodeTopics, SensorTickSamplesAreThePerSampleTopicsAndTheTickListsThem) {

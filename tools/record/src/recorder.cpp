@@ -8,6 +8,8 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <set>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -184,15 +186,34 @@ class TypedSink final : public TopicSink {
     std::string create = "CREATE TABLE IF NOT EXISTS \"" + table_ +
                          "\" (recv_ns INTEGER NOT NULL, source_ns INTEGER, writer TEXT NOT NULL, "
                          "seq INTEGER, stamp_ns INTEGER, vehicle_id INTEGER";
-    std::string insert = "INSERT INTO \"" + table_ + "\" VALUES (?,?,?,?,?,?";
+    std::string insert = "INSERT INTO \"" + table_ +
+                         "\" (recv_ns, source_ns, writer, seq, stamp_ns, vehicle_id";
+    std::string values = ") VALUES (?,?,?,?,?,?";
     for (const auto& [name, type] : schema.columns) {
       create += ", \"" + name + "\" " + type;
-      insert += ",?";
+      insert += ", \"" + name + "\"";
+      values += ",?";
     }
     create += ")";
-    insert += ")";
+    insert += values + ")";
     Exec(ctx_->db, create);
+    AddAppendedColumns(schema);
     insert_ = Prepare(ctx_->db, insert);
+  }
+
+  // A recording made before a member was appended to the IDL (--append on
+  // an older file) lacks its column: add it, so the recorder goes on and
+  // the older rows read NULL there. Readers that name their columns keep
+  // working on either file.
+  void AddAppendedColumns(const SchemaVisitor& schema) {
+    std::set<std::string> have;
+    Statement info = Prepare(ctx_->db, "PRAGMA table_info(\"" + table_ + "\")");
+    while (sqlite3_step(info.get()) == SQLITE_ROW)
+      if (const unsigned char* name = sqlite3_column_text(info.get(), 1))
+        have.insert(reinterpret_cast<const char*>(name));
+    for (const auto& [name, type] : schema.columns)
+      if (have.count(name) == 0)
+        Exec(ctx_->db, "ALTER TABLE \"" + table_ + "\" ADD COLUMN \"" + name + "\" " + type);
   }
 
   dds_entity_t condition() const override { return reader_.condition(); }

@@ -21,7 +21,10 @@
 ///       a typed column in IDL order (p_WB_x, q_WB_w, thrust_N_0,
 ///       rejections_stale_input; REAL, INTEGER, TEXT; enums as INTEGER,
 ///       booleans 0/1); a sequence (Tick.samples, Mission.waypoints) is one
-///       TEXT column of JSON. See sample_fields.h.
+///       TEXT column of JSON. See sample_fields.h. A member appended to
+///       the IDL is a column appended to the table: --append on an older
+///       file adds it (ALTER TABLE), older rows read NULL there (e.g.
+///       ContactEvent.part_a, part_b).
 ///   gaps(topic, vehicle_id, writer, expected_seq, got_seq, recv_ns)
 ///       a row each time Header.seq of one (writer, vehicle) skips forward.
 ///       One writer per (topic, vehicle) is the project's rule (per-vehicle

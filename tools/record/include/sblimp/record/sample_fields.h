@@ -259,6 +259,8 @@ void VisitBody(const sblimp_ContactEvent& s, V& v) {
   detail::Vec3(v, "normal_W", s.normal_W);
   v.value("normal_speed_mps", s.normal_speed_mps);
   v.value("impulse_Ns", s.impulse_Ns);
+  detail::Enum(v, "part_a", s.part_a);
+  detail::Enum(v, "part_b", s.part_b);
 }
 
 template <typename V>
