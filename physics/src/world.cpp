@@ -64,6 +64,7 @@ class MaterialWorld final : public btDiscreteDynamicsWorld {
     const int n = m_dispatcher1->getNumManifolds();
     for (int i = 0; i < n; ++i) {
       btPersistentManifold* m = m_dispatcher1->getManifoldByIndexInternal(i);
+      if (m->getNumContacts() == 0) continue;  // most: a blimp near a floor's plane
       const btCollisionObject* o0 = m->getBody0();
       const btCollisionObject* o1 = m->getBody1();
       // Only a blimp's parts differ from its body's material.
