@@ -93,6 +93,61 @@ class MaterialWorld final : public btDiscreteDynamicsWorld {
   }
 };
 
+// [m] how far a blimp's broadphase box (already grown by Bullet's contact
+// breaking threshold, 0.02 m) must be clear of a plane for the pair's
+// narrowphase to be skipped: well beyond any distance at which Bullet keeps
+// a point (the manifold's breaking threshold is at most 0.02 m).
+constexpr double kPlaneSkipClearance_m = 0.05;
+
+// A dispatcher that skips the narrowphase of a blimp and an infinite plane
+// (a floor, a ceiling) while the blimp is clearly away from it and their
+// manifolds hold no point. Every blimp pairs with every plane in every step
+// (a plane's box is infinite), and each of the blimp's parts then tests
+// the plane; away from it that test finds nothing and changes nothing (no
+// point to add, none to refresh, a plane's box always overlaps so no child
+// algorithm is freed), so skipping it changes no result, only the cost.
+class BlimpDispatcher final : public btCollisionDispatcher {
+ public:
+  explicit BlimpDispatcher(btCollisionConfiguration* config) : btCollisionDispatcher(config) {
+    setNearCallback(&NearCallback);
+  }
+
+ private:
+  static void NearCallback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
+                           const btDispatcherInfo& info) {
+    auto& self = static_cast<BlimpDispatcher&>(dispatcher);
+    if (pair.m_algorithm != nullptr && self.FarFromPlane(pair)) return;
+    btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+  }
+
+  bool FarFromPlane(const btBroadphasePair& pair) {
+    const auto* o0 = static_cast<const btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+    const auto* o1 = static_cast<const btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+    const bool plane0 = o0->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE;
+    const bool plane1 = o1->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE;
+    if (plane0 == plane1) return false;
+    const btCollisionObject* plane = plane0 ? o0 : o1;
+    const btBroadphaseProxy* blimp = plane0 ? pair.m_pProxy1 : pair.m_pProxy0;
+    if ((plane0 ? o1 : o0)->getUserIndex2() != kKindBlimp) return false;
+    const auto* shape = static_cast<const btStaticPlaneShape*>(plane->getCollisionShape());
+    const btTransform& T = plane->getWorldTransform();
+    const btVector3 n_W = T.getBasis() * shape->getPlaneNormal();
+    const btScalar c_W = shape->getPlaneConstant() + n_W.dot(T.getOrigin());
+    // The box's lowest point along the normal.
+    const btVector3 centre = 0.5 * (blimp->m_aabbMax + blimp->m_aabbMin);
+    const btVector3 half = 0.5 * (blimp->m_aabbMax - blimp->m_aabbMin);
+    const btScalar lowest = n_W.dot(centre) - n_W.absolute().dot(half) - c_W;
+    if (lowest <= kPlaneSkipClearance_m) return false;
+    scratch_.resize(0);
+    pair.m_algorithm->getAllContactManifolds(scratch_);
+    for (int i = 0; i < scratch_.size(); ++i)
+      if (scratch_[i]->getNumContacts() > 0) return false;
+    return true;
+  }
+
+  btManifoldArray scratch_;  // reused: no allocation per pair and step
+};
+
 void ConfigureContacts(btRigidBody* body, const Material& m) {
   body->setRestitution(m.restitution);
   body->setFriction(m.friction);
@@ -162,7 +217,7 @@ struct World::Impl {
 
   // Declaration order is destruction order reversed: the world goes first.
   std::unique_ptr<btDefaultCollisionConfiguration> config;
-  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<BlimpDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<MaterialWorld> world;
@@ -176,7 +231,7 @@ struct World::Impl {
 
   explicit Impl(const WorldParams& p) : params(p), dt_s(static_cast<double>(p.step_ns) * 1e-9) {
     config = std::make_unique<btDefaultCollisionConfiguration>();
-    dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
+    dispatcher = std::make_unique<BlimpDispatcher>(config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     world = std::make_unique<MaterialWorld>(dispatcher.get(), broadphase.get(), solver.get(),

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -328,6 +329,37 @@ TEST(Kerb, SidewaysIntoALowWallHitsTheGondola) {
   EXPECT_NEAR(e.normal_W.x(), -1.0, 1e-6);
   EXPECT_NEAR(e.closing_speed_mps, 0.3, 1e-6);
   EXPECT_NEAR(e.separating_speed_mps / e.closing_speed_mps, 0.5, 0.03 * 0.5);
+}
+
+// A buoyant blimp rises into the ceiling with its balloon's top, however
+// long it was away from it (the world skips a plane's narrowphase while a
+// blimp is clearly clear of it), and a far floor changes nothing at all.
+TEST(Ceiling, BuoyantBlimpRisesIntoItWithItsBalloon) {
+  World world, no_planes;
+  ASSERT_TRUE(world.AddCeiling(3.0, Material{0.6, 0.7}).ok());
+  ASSERT_TRUE(world.AddFloor(-10.0, Material{0.6, 0.7}).ok());
+  core::VehicleParams p = Coasting(0.06);
+  p.buoyancy.f_b_N = 1.2 * p.body.mass_kg * p.body.gravity_mps2;
+  BlimpInit init;
+  init.p_W_m = {0, 0, 1.5};  // the balloon's top 0.96 m below the ceiling
+  ASSERT_TRUE(world.AddBlimp(1, p, init).ok());
+  ASSERT_TRUE(no_planes.AddBlimp(1, p, init).ok());
+  std::vector<ContactEvent> events;
+  core::RigidBodyState x, y;
+  for (int k = 0; k < 5000 && events.empty(); ++k) {
+    ASSERT_TRUE(world.Step(&events).ok());
+    ASSERT_TRUE(no_planes.Step().ok());
+    if (!events.empty()) break;
+    ASSERT_TRUE(world.GetState(1, &x).ok());
+    ASSERT_TRUE(no_planes.GetState(1, &y).ok());
+    ASSERT_EQ(std::memcmp(x.p_W_m.data(), y.p_W_m.data(), 3 * sizeof(double)), 0) << "step " << k;
+  }
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].part_a, VehiclePart::kBalloon);
+  EXPECT_NEAR(events[0].normal_W.z(), -1.0, 1e-6);
+  EXPECT_NEAR(events[0].point_W_m.z(), 3.0, 1e-3);
+  EXPECT_NEAR(events[0].separating_speed_mps / events[0].closing_speed_mps, 0.8 * 0.6,
+              0.03 * 0.48);
 }
 
 // Fact 4: two blimps of different mass meet head-on and separate; the

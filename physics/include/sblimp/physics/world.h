@@ -28,7 +28,10 @@
 ///      advance the thrust state with core's first-order lag exactly as
 ///      VehicleModel::EulerStep does;
 ///   2. stepSimulation(dt, 0): one fixed step, no substeps, no interpolation
-///      (Bullet integrates semi-implicitly: v += dt F/m, then p += dt v);
+///      (Bullet integrates semi-implicitly: v += dt F/m, then p += dt v); a
+///      blimp whose box is 0.05 m clear of a floor or ceiling plane, with
+///      no point left from it, skips that pair's narrowphase (it would find
+///      nothing: only the cost changes);
 ///   3. scan the dispatcher's manifolds and report contacts that began.
 /// Time is counted in steps (time_ns = steps * step_ns, exact).
 ///
