@@ -62,14 +62,18 @@ void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int
   out->header.stamp_ns = t_ns;
   out->vehicle_id = vehicle_id;
   out->contact_id = contact_id;
-  out->body_a = Body(in.a);
-  out->body_b = Body(in.b);
+  const bool reported_by_b = in.b.kind == physics::BodyRef::Kind::kBlimp &&
+                             in.b.id == vehicle_id &&
+                             !(in.a.kind == physics::BodyRef::Kind::kBlimp && in.a.id == vehicle_id);
+  out->body_a = Body(reported_by_b ? in.b : in.a);
+  out->body_b = Body(reported_by_b ? in.a : in.b);
   out->point_W = dds::ToVec3(in.point_W_m);
-  out->normal_W = dds::ToVec3(in.normal_W);
+  // From body_b to body_a: swapping the bodies turns it around.
+  out->normal_W = dds::ToVec3(reported_by_b ? Eigen::Vector3d(-in.normal_W) : in.normal_W);
   out->normal_speed_mps = in.closing_speed_mps;
   out->impulse_Ns = in.impulse_Ns;
-  out->part_a = Part(in.part_a);
-  out->part_b = Part(in.part_b);
+  out->part_a = Part(reported_by_b ? in.part_b : in.part_a);
+  out->part_b = Part(reported_by_b ? in.part_a : in.part_b);
 }
 
 core::Status FromRotorCommand(const sblimp_RotorCommand& in, double u_min_N, double u_max_N,

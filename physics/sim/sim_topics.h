@@ -26,7 +26,9 @@ void ToGroundTruth(std::uint16_t vehicle_id, std::int64_t t_ns,
 /// Bodies as the IDL names them: a blimp is its vehicle id, an obstacle its
 /// index in the world (floors and ceilings first, then boxes, cylinders,
 /// windows: the world file's order within each kind). t_ns is the end of
-/// the step it began in.
+/// the step it began in. The sample is vehicle_id's report, so vehicle_id
+/// is body_a (the IDL's rule): for the second blimp of a blimp-blimp
+/// contact the bodies and parts swap and the normal turns around.
 void ToContactEvent(std::uint16_t vehicle_id, std::uint64_t contact_id, std::int64_t t_ns,
                     const physics::ContactEvent& in, sblimp_ContactEvent* out);
 

@@ -85,6 +85,17 @@ TEST(SimNodeTopics, ContactEventCarriesThePartsOfBothBodies) {
   EXPECT_EQ(s.part_a, sblimp_VEHICLE_PART_GONDOLA);
   EXPECT_EQ(s.part_b, sblimp_VEHICLE_PART_BALLOON);
   EXPECT_EQ(s.normal_speed_mps, 0.25);
+  // Blimp 9's report of the same contact: it is body_a, with its own part,
+  // and the normal points at it.
+  c.normal_W = Eigen::Vector3d(1, 0, 0);
+  ToContactEvent(9, 11, 1'000'000, c, &s);
+  EXPECT_EQ(s.vehicle_id, 9u);
+  EXPECT_EQ(s.body_a.id, 9u);
+  EXPECT_EQ(s.body_b.id, 4u);
+  EXPECT_EQ(s.part_a, sblimp_VEHICLE_PART_BALLOON);
+  EXPECT_EQ(s.part_b, sblimp_VEHICLE_PART_GONDOLA);
+  EXPECT_EQ(s.normal_W.x, -1.0);
+  EXPECT_EQ(s.normal_speed_mps, 0.25);
   c.b = {physics::BodyRef::Kind::kObstacle, 0};
   c.part_b = physics::VehiclePart::kNone;
   ToContactEvent(4, 12, 1'000'000, c, &s);
