@@ -532,6 +532,10 @@ TEST(Scenario, WindowFrameHitAndBackOnThePathWithinThirtySeconds) {
     const auto r = sblimp::report::ScoreRecovery(db, 1, {});
     ASSERT_FALSE(r.contacts.empty());
     EXPECT_NEAR(SpeedAt(db, 1, r.contacts.front().t_s), 0.25, 0.03);
+    for (const auto& c : r.contacts) {  // the balloon is the bumper: the frame never meets the rotors
+      EXPECT_EQ(c.part, "balloon") << c.t_s;
+      EXPECT_EQ(c.other_kind, "obstacle") << c.t_s;
+    }
   }
   const std::string xml = ReadText(junit);
   EXPECT_NE(xml.find("<testsuite name=\"sblimp."), std::string::npos) << xml;

@@ -157,6 +157,19 @@ std::vector<RecoveryEpisode> GroupAndRecover(std::vector<ContactRecord>* contact
   return episodes;
 }
 
+namespace {
+// ContactEvent.part_* (sblimp_VehiclePart) as the table names it.
+std::string PartName(const detail::Query& q, int column) {
+  if (q.IsNull(column)) return "-";
+  switch (q.Int64(column)) {
+    case sblimp_VEHICLE_PART_BALLOON: return "balloon";
+    case sblimp_VEHICLE_PART_GONDOLA: return "gondola";
+    case sblimp_VEHICLE_PART_NONE: return "-";
+    default: return "part " + std::to_string(q.Int64(column));
+  }
+}
+}  // namespace
+
 VehicleRecovery ScoreRecovery(const record::RecordDb& db, std::uint16_t vehicle,
                               const RecoveryOptions& options) {
   if (const std::string bad = ValidateRecoveryOptions(options); !bad.empty()) throw ReportError(bad);
@@ -169,7 +182,8 @@ VehicleRecovery ScoreRecovery(const record::RecordDb& db, std::uint16_t vehicle,
     // still gives its contacts, with NaN where a field is missing.
     std::string columns = "stamp_ns";
     const char* const kOptional[] = {"contact_id", "body_b_kind", "body_b_id", "impulse_Ns",
-                                     "normal_speed_mps", "body_a_kind", "body_a_id"};
+                                     "normal_speed_mps", "body_a_kind", "body_a_id", "part_a",
+                                     "part_b"};
     for (const char* column : kOptional)
       columns += std::string(", ") + (detail::HasColumn(db, "ContactEvent", column) ? column : "NULL");
     detail::Query q(db, "SELECT " + columns +
@@ -189,6 +203,7 @@ VehicleRecovery ScoreRecovery(const record::RecordDb& db, std::uint16_t vehicle,
       c.other_id = q.IsNull(id) ? -1 : q.Int64(id);
       c.impulse_Ns = q.Double(4);
       c.normal_speed_mps = q.Double(5);
+      c.part = PartName(q, self_is_b ? 9 : 8);
       r.contacts.push_back(c);
     }
   }

@@ -46,6 +46,7 @@ std::string RecoveryJson(const VehicleRecovery& r) {
   for (std::size_t i = 0; i < r.contacts.size(); ++i) {
     const ContactRecord& c = r.contacts[i];
     o << (i ? ", " : "") << "{\"t_s\": " << JsonNumber(c.t_s) << ", \"contact_id\": " << c.contact_id
+      << ", \"part\": " << common::JsonQuoted(c.part)
       << ", \"other_kind\": " << common::JsonQuoted(c.other_kind) << ", \"other_id\": " << c.other_id
       << ", \"impulse_Ns\": " << JsonNumber(c.impulse_Ns)
       << ", \"normal_speed_mps\": " << JsonNumber(c.normal_speed_mps) << ", \"episode\": " << c.episode
@@ -394,7 +395,7 @@ void AppendRecovery(std::ostringstream& o, const RunScore& score) {
   for (const VehicleScore& v : score.vehicles) contacts += v.recovery.contacts.size();
   if (contacts == 0) return;
   o << "\ncontacts (ContactEvent):\n"
-       "vehicle     t [s]  with               impulse [N s]  normal speed [m/s]  episode\n";
+       "vehicle     t [s]  part     with               impulse [N s]  normal speed [m/s]  episode\n";
   std::size_t shown = 0;
   for (const VehicleScore& v : score.vehicles)
     for (const ContactRecord& c : v.recovery.contacts) {
@@ -402,8 +403,8 @@ void AppendRecovery(std::ostringstream& o, const RunScore& score) {
       const std::string with =
           c.other_kind + (c.other_kind == "ground" || c.other_id < 0 ? "" : " " + std::to_string(c.other_id));
       char line[256];
-      std::snprintf(line, sizeof line, "%7u  %8s  %-17s  %13s  %18s  %7d\n", v.id, Fixed(c.t_s, 2).c_str(),
-                    with.c_str(), Fixed(c.impulse_Ns, 5).c_str(), Fixed(c.normal_speed_mps, 3).c_str(),
+      std::snprintf(line, sizeof line, "%7u  %8s  %-7s  %-17s  %13s  %18s  %7d\n", v.id,
+                    Fixed(c.t_s, 2).c_str(), c.part.c_str(), with.c_str(), Fixed(c.impulse_Ns, 5).c_str(), Fixed(c.normal_speed_mps, 3).c_str(),
                     c.episode);
       o << line;
     }

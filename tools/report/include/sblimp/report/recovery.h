@@ -80,6 +80,9 @@ struct ContactRecord {
   std::int64_t other_id = 0;  ///< vehicle id, obstacle index, 0 for ground
   double impulse_Ns = std::numeric_limits<double>::quiet_NaN();       ///< [N s] normal impulse
   double normal_speed_mps = std::numeric_limits<double>::quiet_NaN();  ///< [m/s] approaching > 0
+  /// The vehicle's own part that touched (ContactEvent.part_a): "balloon",
+  /// "gondola", or "-" for a recording made before parts were reported.
+  std::string part = "-";
   int episode = 0;  ///< 1-based index into VehicleRecovery::episodes
 };
 
