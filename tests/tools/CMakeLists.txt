@@ -17,10 +17,10 @@ set_tests_properties(tools_sweep_cli PROPERTIES LABELS "tools" TIMEOUT 120)
 
 if(SBLIMP_WITH_DDS)
   # sblimp_record in-process against writers in two vehicle partitions.
-  # DDS domains: 172..175 record.
+  # DDS domains: 206..210 record (172..176 overlapped agent_node's 176).
   find_package(SQLite3 REQUIRED)
   sblimp_add_gtest(NAME tools_record_test SOURCES record_test.cpp
-    LIBS sblimp_record SQLite::SQLite3 LABELS "unit;dds" DDS_DOMAIN 172)
+    LIBS sblimp_record SQLite::SQLite3 LABELS "unit;dds" DDS_DOMAIN 206)
   target_compile_definitions(tools_record_test PRIVATE
     SBLIMP_RECORD_PATH="$<TARGET_FILE:sblimp-record>")
   add_dependencies(tools_record_test sblimp-record)
