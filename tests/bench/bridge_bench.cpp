@@ -224,7 +224,18 @@ int main(int argc, char** argv) {
     dds::Publisher pub(participant, dds::VehiclePartition(1));
     dds::Writer<sblimp_VelocitySetpoint> w(
         pub, topic, dds::TopicQos<sblimp_VelocitySetpoint>(dds::RunMode::kRealtime));
+    // The bridge takes a vehicle's setpoints only from its agent, the
+    // participant of its first VehicleStatus: this benchmark speaks as the
+    // agent (without it none arrived, and the figure was "0 of 2000").
+    dds::Topic<sblimp_VehicleStatus> status_topic(participant);
+    dds::Writer<sblimp_VehicleStatus> status(
+        pub, status_topic, dds::TopicQos<sblimp_VehicleStatus>(dds::RunMode::kRealtime));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // discovery
+    sblimp_VehicleStatus flying{};
+    flying.vehicle_id = 1;
+    flying.state = sblimp_SUPERVISOR_STATE_FLYING;
+    status.write(flying);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
     auto next = Clock::now();
     for (int i = 1; i <= samples; ++i) {
