@@ -156,51 +156,51 @@ SimSummary ReadSimSummary(const std::string& path) {
 namespace {
 
 // One vehicle's expectations as LaunchJson writes them: absent keys unset.
+// VehicleExpectations' keys as launch.json spells them, in the swarm
+// file's order; one member pointer set per key.
+struct ExpectationKey {
+  const char* name;
+  std::optional<double> VehicleExpectations::*real;
+  std::optional<std::int64_t> VehicleExpectations::*whole;
+};
+constexpr ExpectationKey kExpectationKeys[] = {
+    {"recovered_within_s", &VehicleExpectations::recovered_within_s, nullptr},
+    {"max_excursion_m", &VehicleExpectations::max_excursion_m, nullptr},
+    {"contacts_min", nullptr, &VehicleExpectations::contacts_min},
+    {"contacts_max", nullptr, &VehicleExpectations::contacts_max},
+    {"mean_error_m", &VehicleExpectations::mean_error_m, nullptr},
+    {"tolerance_m", &VehicleExpectations::tolerance_m, nullptr},
+    {"hold_s", &VehicleExpectations::hold_s, nullptr},
+};
+
 VehicleExpectations ReadExpectations(const Json& e) {
   VehicleExpectations x;
   std::int64_t id = 0;
   ReadNumber(e, "vehicle", id);
   x.vehicle = static_cast<std::uint16_t>(id);
-  auto real = [&](const char* key, std::optional<double>& out) {
-    if (const Json* v = e.Get(key); v != nullptr && v->kind == Json::Kind::kNumber) {
+  for (const ExpectationKey& k : kExpectationKeys) {
+    const Json* v = e.Get(k.name);
+    if (v == nullptr || v->kind != Json::Kind::kNumber) continue;
+    if (k.real != nullptr) {
       double d = 0;
-      ReadNumber(e, key, d);
-      out = d;
-    }
-  };
-  auto whole = [&](const char* key, std::optional<std::int64_t>& out) {
-    if (const Json* v = e.Get(key); v != nullptr && v->kind == Json::Kind::kNumber) {
+      ReadNumber(e, k.name, d);
+      x.*k.real = d;
+    } else {
       std::int64_t n = 0;
-      ReadNumber(e, key, n);
-      out = n;
+      ReadNumber(e, k.name, n);
+      x.*k.whole = n;
     }
-  };
-  real("recovered_within_s", x.recovered_within_s);
-  real("max_excursion_m", x.max_excursion_m);
-  whole("contacts_min", x.contacts_min);
-  whole("contacts_max", x.contacts_max);
-  real("mean_error_m", x.mean_error_m);
-  real("tolerance_m", x.tolerance_m);
-  real("hold_s", x.hold_s);
+  }
   return x;
 }
 
 std::string ExpectationsJson(const VehicleExpectations& x) {
   std::ostringstream o;
   o << "{\"vehicle\": " << x.vehicle;
-  auto real = [&](const char* key, const std::optional<double>& v) {
-    if (v) o << ", \"" << key << "\": " << JsonNumber(*v);
-  };
-  auto whole = [&](const char* key, const std::optional<std::int64_t>& v) {
-    if (v) o << ", \"" << key << "\": " << *v;
-  };
-  real("recovered_within_s", x.recovered_within_s);
-  real("max_excursion_m", x.max_excursion_m);
-  whole("contacts_min", x.contacts_min);
-  whole("contacts_max", x.contacts_max);
-  real("mean_error_m", x.mean_error_m);
-  real("tolerance_m", x.tolerance_m);
-  real("hold_s", x.hold_s);
+  for (const ExpectationKey& k : kExpectationKeys) {
+    if (k.real != nullptr && x.*k.real) o << ", \"" << k.name << "\": " << JsonNumber(*(x.*k.real));
+    if (k.whole != nullptr && x.*k.whole) o << ", \"" << k.name << "\": " << *(x.*k.whole);
+  }
   o << "}";
   return o.str();
 }
