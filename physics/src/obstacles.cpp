@@ -10,11 +10,11 @@ namespace {
 bool Positive(double x) { return std::isfinite(x) && x > 0; }
 }  // namespace
 
-Status Material::Validate() const {
+Status Material::Validate(const char* restitution_field, const char* friction_field) const {
   if (!std::isfinite(restitution) || restitution < 0 || restitution > 1)
-    return Status::Reject("material.restitution", "must be in [0, 1]");
+    return Status::Reject(restitution_field, "must be in [0, 1]");
   if (!std::isfinite(friction) || friction < 0 || friction > 10)
-    return Status::Reject("material.friction", "must be in [0, 10]");
+    return Status::Reject(friction_field, "must be in [0, 10]");
   return Status::Ok();
 }
 

@@ -5,7 +5,6 @@
 #include <map>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <utility>
 
 #include "bullet.h"
@@ -414,11 +413,10 @@ Status World::AddBlimp(BlimpId id, const core::VehicleParams& true_params, const
     const Status s = init.material.Validate();
     if (!s) return s;
   }
-  if (const Status s = init.gondola_material.Validate(); !s)
-    return Status::Reject(std::string_view(s.field()) == "material.restitution"
-                              ? "gondola_material.restitution"
-                              : "gondola_material.friction",
-                          s.reason());
+  if (const Status s = init.gondola_material.Validate("gondola_material.restitution",
+                                                             "gondola_material.friction");
+      !s)
+    return s;
   const auto& bal = true_params.balloon;
   if (!(w.params.balloon_margin_m <
         std::min({bal.semi_axis_x_m, bal.semi_axis_y_m, bal.semi_axis_z_m})))

@@ -35,7 +35,9 @@ namespace sblimp::physics {
 struct Material {
   double restitution = 1.0;  ///< [1] coefficient of restitution, in [0, 1]
   double friction = 0.5;     ///< [1] Coulomb friction coefficient, in [0, 10]
-  core::Status Validate() const;
+  /// A refusal names the field given (literals: Status keeps the pointer).
+  core::Status Validate(const char* restitution_field = "material.restitution",
+                        const char* friction_field = "material.friction") const;
 };
 
 /// Position and orientation of an obstacle's own frame O in W.
